@@ -132,7 +132,7 @@ BatchStats run(std::size_t n_cases, const Sys& proto, Loader&& load, const ode::
 
   auto task = [&](const tbb::blocked_range<std::size_t>& r) {
     Sys sys = proto;
-    ode::Engine<Tab, Sys, T> eng(sys, settings);
+    ode::engine_t<Tab, Sys, T> eng(sys, settings);
     std::size_t next = r.begin();
     std::array<long, W> which;
     which.fill(-1);

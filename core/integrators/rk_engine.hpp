@@ -615,4 +615,15 @@ class Engine {
   bool dense_ready_ = false;
 };
 
+/// The engine that flies tableau (or scheme) Tab on system Sys with lane type T: the generic
+/// Runge-Kutta Engine above unless a scheme names its own (Runge-Kutta-Nystrom, held-control
+/// segments, ...) by specialising this trait. The batch engine (core/batch) builds its engines
+/// through it, so every scheme gets lane refilling, determinism and recording the same way.
+template <class Tab, class Sys, class T>
+struct EngineFor {
+  using type = Engine<Tab, Sys, T>;
+};
+template <class Tab, class Sys, class T>
+using engine_t = typename EngineFor<Tab, Sys, T>::type;
+
 }  // namespace lotus::ode
