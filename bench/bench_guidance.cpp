@@ -13,6 +13,7 @@
 #include "core/dynamics/guided_system.hpp"
 #include "core/guidance/dag.hpp"
 #include "core/guidance/qlaw.hpp"
+#include "core/integrators/held_engine.hpp"
 
 using namespace lotus;
 
@@ -60,20 +61,17 @@ GuidedSystem<dvec, Law, F> gto_geo_system(const Law& law) {
   return sys;
 }
 
-template <class Law, Formulation F>
-void run_gto_geo(benchmark::State& st, const Law& law) {
+template <class Law, Formulation F, class Scheme = ode::Dop853>
+void run_gto_geo(benchmark::State& st, const Law& law, const ode::Settings& s) {
   const std::size_t n = static_cast<std::size_t>(st.range(0));
   const int threads = static_cast<int>(st.range(1));
   const auto proto = gto_geo_system<Law, F>(law);
   const CartesianState<double> c0 = keplerian_to_cartesian(kGto0, 1.0);
   const auto y0 = proto.initial_state(c0, 1.0);
-  ode::Settings s;
-  s.rtol = s.atol = 1e-10;
-  s.max_steps = 300'000;  // a lane stuck at a coasting switch ends with step_limit (counted below)
   std::vector<batch::CaseResult<7>> out;
   batch::BatchStats stats;
   for (auto _ : st) {
-    stats = batch::run<ode::Dop853>(
+    stats = batch::run<Scheme>(
         n, proto,
         [&](GuidedSystem<dvec, Law, F>& sys, int l, std::size_t k) {
           set_lane(sys.thrust_n, l, thrust_case(k));
@@ -103,13 +101,35 @@ void run_gto_geo(benchmark::State& st, const Law& law) {
   // case 0 has the nominal thrust x (1 + 0.1 * 0.236): not the reference case; see tests for that
 }
 
-void BM_gto_geo_qlaw_cartesian(benchmark::State& st) {
-  run_gto_geo<QLaw, Formulation::cartesian>(st, QLaw(gto_geo_qlaw_config()));
+/// The adaptive scheme: DOP853 at 1e-10, the law at every stage, switches as events.
+ode::Settings adaptive_settings() {
+  ode::Settings s;
+  s.rtol = s.atol = 1e-10;
+  s.max_steps = 300'000;  // a lane stuck at a coasting switch ends with step_limit (counted below)
+  return s;
 }
-void BM_gto_geo_qlaw_mee(benchmark::State& st) { run_gto_geo<QLaw, Formulation::mee>(st, QLaw(gto_geo_qlaw_config())); }
+/// The held-control scheme (core/integrators/held_engine.hpp): args 2-4 = segment in 0.1 deg,
+/// direction held (1) or the law's at each stage (0), switches located (1) or not (0).
+ode::Settings held_settings(const benchmark::State& st) {
+  ode::Settings s;
+  s.hold_step_rad = 0.1 * double(st.range(2)) * rad_per_deg;
+  s.hold_direction = st.range(3) != 0;
+  s.locate_switches = st.range(4) != 0;
+  s.max_steps = 400'000;
+  return s;
+}
+void BM_gto_geo_qlaw_cartesian(benchmark::State& st) {
+  run_gto_geo<QLaw, Formulation::cartesian>(st, QLaw(gto_geo_qlaw_config()), adaptive_settings());
+}
+void BM_gto_geo_qlaw_mee(benchmark::State& st) {
+  run_gto_geo<QLaw, Formulation::mee>(st, QLaw(gto_geo_qlaw_config()), adaptive_settings());
+}
+void BM_gto_geo_qlaw_held(benchmark::State& st) {
+  run_gto_geo<QLaw, Formulation::mee, ode::HeldLongitude<ode::Rk4>>(st, QLaw(gto_geo_qlaw_config()), held_settings(st));
+}
 /// REFERENCES case 10 with the DAG: 89 mN +-10 %, Isp 1650 s, 367 kg (300 kg dry), about 100 days.
-template <Formulation F>
-void run_dag_case10(benchmark::State& st) {
+template <Formulation F, class Scheme = ode::Dop853>
+void run_dag_case10(benchmark::State& st, ode::Settings s) {
   const std::size_t n = static_cast<std::size_t>(st.range(0));
   const int threads = static_cast<int>(st.range(1));
   const Dag law(gto_geo_dag_params());
@@ -118,13 +138,10 @@ void run_dag_case10(benchmark::State& st) {
   proto.law = law;
   proto.dry_mass_kg = dvec(300.0);
   const auto y0 = proto.initial_state(keplerian_to_cartesian(gto_geo_dag_params().initial, 398600.4418), 367.0);
-  ode::Settings s;
-  s.rtol = s.atol = 1e-10;
-  s.max_steps = 300'000;
   std::vector<batch::CaseResult<7>> out;
   batch::BatchStats stats;
   for (auto _ : st) {
-    stats = batch::run<ode::Dop853>(
+    stats = batch::run<Scheme>(
         n, proto,
         [&](GuidedSystem<dvec, Dag, F>& sys, int l, std::size_t k) {
           const double thrust = 0.089 * thrust_case(k) / 14.9;
@@ -149,12 +166,29 @@ void run_dag_case10(benchmark::State& st) {
   st.counters["idle_lane_fraction"] = stats.idle_fraction();
   st.counters["threads"] = threads;
 }
-void BM_gto_geo_dag_case10_cartesian(benchmark::State& st) { run_dag_case10<Formulation::cartesian>(st); }
+void BM_gto_geo_dag_case10_cartesian(benchmark::State& st) {
+  ode::Settings s;
+  s.rtol = s.atol = 1e-10;
+  s.max_steps = 300'000;
+  run_dag_case10<Formulation::cartesian>(st, s);
+}
+void BM_gto_geo_dag_case10_held(benchmark::State& st) {
+  run_dag_case10<Formulation::mee, ode::HeldLongitude<ode::Rk4>>(st, held_settings(st));
+}
 
 BENCHMARK(BM_gto_geo_qlaw_cartesian)->Args({64, 1})->Args({64, 2})->Args({256, 2})->Unit(benchmark::kMillisecond)->UseRealTime()->Iterations(1);
 // (65,536 cases, the upper scaling point, takes ~1.5 h here at the current speed; run
 // with --benchmark_filter and Args of your choice.)
 BENCHMARK(BM_gto_geo_qlaw_mee)->Args({64, 2})->Unit(benchmark::kMillisecond)->UseRealTime()->Iterations(1);
+// The held-control scheme: the benchmark setting (2.5 deg, direction held, switches located)
+// at 64 / 1024 / 65,536 cases on 1 and 2 threads, then the segment-length study on 64 cases.
+BENCHMARK(BM_gto_geo_qlaw_held)
+    ->Args({64, 1, 25, 1, 1})->Args({64, 2, 25, 1, 1})->Args({1024, 1, 25, 1, 1})->Args({1024, 2, 25, 1, 1})
+    ->Args({65536, 2, 25, 1, 1})
+    ->Args({64, 1, 50, 1, 1})->Args({64, 1, 10, 1, 1})->Args({64, 1, 5, 1, 1})
+    ->Args({64, 1, 50, 0, 1})->Args({64, 1, 25, 0, 1})->Args({64, 1, 10, 0, 1})->Args({64, 1, 25, 1, 0})
+    ->Unit(benchmark::kMillisecond)->UseRealTime()->Iterations(1);
+BENCHMARK(BM_gto_geo_dag_case10_held)->Args({64, 1, 25, 1, 1})->Args({64, 2, 25, 1, 1})->Unit(benchmark::kMillisecond)->UseRealTime()->Iterations(1);
 BENCHMARK(BM_gto_geo_dag_case10_cartesian)->Args({16, 1})->Args({16, 2})->Unit(benchmark::kMillisecond)->UseRealTime()->Iterations(1);
 
 // ---- one command of each law ----
@@ -185,6 +219,14 @@ DagParams dag_canonical_params() {
   p.i_rad = dag_target(0.0, 1e-3);
   return p;
 }
+/// The gto-geo transfer with the DAG law (targets a = 1, e = 0, i = 0, tolerances 1e-3; its
+/// default efficiency coasting) on the held-control scheme; args as BM_gto_geo_qlaw_held.
+void BM_gto_geo_dag_held(benchmark::State& st) {
+  run_gto_geo<Dag, Formulation::mee, ode::HeldLongitude<ode::Rk4>>(st, Dag(dag_canonical_params()), held_settings(st));
+}
+BENCHMARK(BM_gto_geo_dag_held)
+    ->Args({64, 1, 50, 1, 1})->Args({64, 1, 25, 1, 1})->Args({64, 2, 25, 1, 1})->Args({64, 1, 10, 1, 1})
+    ->Unit(benchmark::kMillisecond)->UseRealTime()->Iterations(1);
 void BM_dag_command_scalar(benchmark::State& st) { law_command<double>(st, Dag(dag_canonical_params())); }
 void BM_dag_command_simd(benchmark::State& st) { law_command<dvec>(st, Dag(dag_canonical_params())); }
 BENCHMARK(BM_qlaw_command_scalar);

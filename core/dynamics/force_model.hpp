@@ -77,6 +77,14 @@ struct ForceModel {
     }
   }
 
+  /// True when the model is the central term alone (no zonal term, field, drag, third body or
+  /// SRP): element formulations then skip the Cartesian state and the RIC frame of the forces.
+  bool point_mass_only() const {
+    bool zonal = false;
+    for (int n = 2; n <= gravity.n_max; ++n) zonal = zonal || gravity.model.j[static_cast<std::size_t>(n)] != 0.0;
+    return !field && !zonal && atmosphere == AtmosphereModel::none && !sun_gravity && !moon_gravity && !srp;
+  }
+
   bool needs_sun() const {
     return sun_gravity || srp || atmosphere == AtmosphereModel::harris_priester;
   }

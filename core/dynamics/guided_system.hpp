@@ -15,6 +15,7 @@
 
 #include "core/constants/constants.hpp"
 #include "core/dynamics/force_model.hpp"
+#include "core/dynamics/mee_rates.hpp"
 #include "core/elements/elements.hpp"
 #include "core/guidance/guidance.hpp"
 #include "core/integrators/rk_engine.hpp"
@@ -107,10 +108,17 @@ struct GuidedSystem {
 
   void rhs(const T& t, const ode::Vec<T, dim>& y, ode::Vec<T, dim>& dy) const {
     const CartesianState<T> s = cartesian(y);
-    Vec3<T> a = accel_forces(forces, T(epoch_tt_s) + t, s.r_km, s.v_km_s, y[6], field_ws.get());
     const T accel_km_s2 = thrust_n * 1e-3 / y[6];
-    const T on = throttle();
-    const Vec3<T> dir = law_direction(s, y[6], accel_km_s2);
+    rates(t, y, s, law_direction(s, y[6], accel_km_s2), throttle(), dy);
+  }
+
+  /// dy/dt with the thrust direction `dir` (unit, RIC) and throttle `on` given rather than taken
+  /// from the law: rhs() passes the law's direction of this instant, the held-control scheme
+  /// (core/integrators/held_engine.hpp) the direction it holds over a segment. s is the
+  /// Cartesian state of y.
+  void rates(const T& t, const ode::Vec<T, dim>& y, const CartesianState<T>& s, const Vec3<T>& dir, const T& on,
+             ode::Vec<T, dim>& dy) const {
+    Vec3<T> a = accel_forces(forces, T(epoch_tt_s) + t, s.r_km, s.v_km_s, y[6], field_ws.get());
     dy[6] = -on * mdot_kg_s;
     if constexpr (F == Formulation::cartesian) {
       a += thrust_acceleration_km_s2(thrust_n, s.r_km, s.v_km_s, dir, on, y[6]);
@@ -128,21 +136,104 @@ struct GuidedSystem {
       const T mu_r3 = mu / (r2 * lm::sqrt(r2));
       const Vec3<T> central = (-mu_r3) * s.r_km;
       const RicBasis<T> b = ric_basis(s.r_km, s.v_km_s);
+      const T accel_km_s2 = thrust_n * 1e-3 / y[6];
       const Vec3<T> pert = inertial_to_ric(b, a - central) + (on * accel_km_s2) * dir;
-      const T p = y[0], f = y[1], gg = y[2], h = y[3], k = y[4], L = y[5];
-      const T cL = lm::cos(L), sL = lm::sin(L);
-      const T w = T(1.0) + f * cL + gg * sL;
-      const T s2 = T(1.0) + h * h + k * k;
-      const T sq = lm::sqrt(p / mu);
-      const T hk = h * sL - k * cL;
-      const T iw = T(1.0) / w;
-      dy[0] = 2.0 * p * iw * sq * pert.y;
-      dy[1] = sq * (pert.x * sL + ((w + 1.0) * cL + f) * iw * pert.y - hk * gg * iw * pert.z);
-      dy[2] = sq * (-pert.x * cL + ((w + 1.0) * sL + gg) * iw * pert.y + hk * f * iw * pert.z);
-      dy[3] = 0.5 * sq * s2 * cL * iw * pert.z;
-      dy[4] = 0.5 * sq * s2 * sL * iw * pert.z;
-      dy[5] = lm::sqrt(mu * p) * lm::sq(w / p) + sq * iw * hk * pert.z;
+      mee_rates_of(y, lm::cos(y[5]), lm::sin(y[5]), pert, dy);
     }
+  }
+
+  /// The element rates of the mee formulation under a perturbation pert_ric (km/s^2) already
+  /// summed (the mass rate dy[6] is left to the caller).
+  void mee_rates_of(const ode::Vec<T, dim>& y, const T& cos_l, const T& sin_l, const Vec3<T>& pert_ric,
+                    ode::Vec<T, dim>& dy) const
+    requires(F == Formulation::mee)
+  {
+    const std::array<T, 6> d =
+        mee_gauss_rates(y[0], y[1], y[2], y[3], y[4], cos_l, sin_l, pert_ric, T(forces.gravity.model.mu_km3_s2));
+    for (int q = 0; q < 6; ++q) dy[q] = d[q];
+  }
+
+  /// What the held-control scheme holds over one segment: the law's direction and the lane
+  /// modes, each decided from the state at the segment's start. The switching functions are kept
+  /// so that the scheme can locate a mode change inside the segment (held_engine.hpp).
+  struct Hold {
+    Vec3<T> dir_ric;
+    T on;                      ///< product of the three modes (0 or 1)
+    std::array<T, 3> sw;       ///< coasting, shadow, duty-cycle switching functions (>= 0: on)
+    std::array<T, 3> mode;     ///< their modes
+  };
+  /// The command to hold from (t, y) with (cos L, sin L) given, and the terminal switching
+  /// functions there (altitude floor, propellant, converged; see terminal()).
+  Hold hold(const T& t, const ode::Vec<T, dim>& y, const T& cos_l, const T& sin_l, ode::Vec<T, 3>& g) const
+    requires(F == Formulation::mee)
+  {
+    const CartesianState<T> s =
+        mee_to_cartesian(ModifiedEquinoctial<T>{y[0], y[1], y[2], y[3], y[4], y[5]}, cos_l, sin_l, forces.gravity.model.mu_km3_s2);
+    g[0] = norm(s.r_km) - T(forces.gravity.model.re_km + altitude_floor_km);
+    g[1] = y[6] - dry_mass_kg;
+    g[2] = law.convergence(s);
+    return hold_at(t, y, s);
+  }
+  Hold hold(const T& t, const ode::Vec<T, dim>& y) const { return hold_at(t, y, cartesian(y)); }
+  /// The lane modes of a held command, so that throttle() (sampled output) reports the modes
+  /// of the segment about to be flown.
+  void set_modes(const mask_t<T>& lanes, const Hold& u) {
+    law_on = select(lanes, u.mode[0], law_on);
+    sun_on = select(lanes, u.mode[1], sun_on);
+    duty_on = select(lanes, u.mode[2], duty_on);
+  }
+  /// terminal() with (cos L, sin L) given.
+  void terminal_cs(const T&, const ode::Vec<T, dim>& y, const T& cos_l, const T& sin_l, ode::Vec<T, 3>& g) const
+    requires(F == Formulation::mee)
+  {
+    const CartesianState<T> s =
+        mee_to_cartesian(ModifiedEquinoctial<T>{y[0], y[1], y[2], y[3], y[4], y[5]}, cos_l, sin_l, forces.gravity.model.mu_km3_s2);
+    g[0] = norm(s.r_km) - T(forces.gravity.model.re_km + altitude_floor_km);
+    g[1] = y[6] - dry_mass_kg;
+    g[2] = law.convergence(s);
+  }
+  Hold hold_at(const T& t, const ode::Vec<T, dim>& y, const CartesianState<T>& s) const {
+    const GuidanceCommand<T> c = law.command(s, y[6], thrust_n * 1e-3 / y[6]);
+    Hold u;
+    u.dir_ric = c.dir_ric;
+    u.sw = {coasting ? c.coast_switch : T(1.0), shadow_switch(t, s.r_km), duty_switch(t)};
+    for (int j = 0; j < 3; ++j) u.mode[j] = select(u.sw[j] >= T(0.0), T(1.0), T(0.0));
+    u.on = u.mode[0] * u.mode[1] * u.mode[2];
+    return u;
+  }
+
+  /// dy/dt under a held control, for the held-control scheme. With the central term alone
+  /// (forces.point_mass_only()) the mee rates need only (cos L, sin L), given by the scheme.
+  /// held_direction false: only the modes are held and the direction is the law's at each stage.
+  void held_rates(const T& t, const ode::Vec<T, dim>& y, const T& cos_l, const T& sin_l, const Hold& u,
+                  bool held_direction, ode::Vec<T, dim>& dy) const
+    requires(F == Formulation::mee)
+  {
+    if (point_mass_ && held_direction) {
+      const T accel_km_s2 = thrust_n * 1e-3 / y[6];
+      mee_rates_of(y, cos_l, sin_l, (u.on * accel_km_s2) * u.dir_ric, dy);
+      dy[6] = -u.on * mdot_kg_s;
+      return;
+    }
+    const CartesianState<T> s =
+        mee_to_cartesian(ModifiedEquinoctial<T>{y[0], y[1], y[2], y[3], y[4], y[5]}, cos_l, sin_l, forces.gravity.model.mu_km3_s2);
+    const Vec3<T> dir = held_direction ? u.dir_ric : law_direction(s, y[6], thrust_n * 1e-3 / y[6]);
+    if (point_mass_) {
+      const T accel_km_s2 = thrust_n * 1e-3 / y[6];
+      mee_rates_of(y, cos_l, sin_l, (u.on * accel_km_s2) * dir, dy);
+      dy[6] = -u.on * mdot_kg_s;
+    } else {
+      rates(t, y, s, dir, u.on, dy);
+    }
+  }
+
+  /// The terminal switching functions alone (events 0-2: altitude floor, propellant, converged),
+  /// without the coasting switch's law evaluation.
+  void terminal(const T&, const ode::Vec<T, dim>& y, ode::Vec<T, 3>& g) const {
+    const CartesianState<T> s = cartesian(y);
+    g[0] = norm(s.r_km) - T(forces.gravity.model.re_km + altitude_floor_km);
+    g[1] = y[6] - dry_mass_kg;
+    g[2] = law.convergence(s);
   }
 
   /// The law's thrust direction: its direction() when it has one (cheaper), else command()'s.
@@ -177,10 +268,12 @@ struct GuidedSystem {
 
   /// Scratch of the full gravity field (allocated at set-up by on_start, never in a step).
   mutable FieldWorkspace<T> field_ws;
+  bool point_mass_ = false;  ///< forces.point_mass_only(), cached by on_start
 
   /// Modes from the signs of the switching functions at the start.
   void on_start(const mask_t<T>& lanes, const T& t, const ode::Vec<T, dim>& y) {
     if (forces.field && !field_ws) field_ws = FieldWorkspace<T>(forces.field->gravity->degree());
+    point_mass_ = forces.point_mass_only();
     ode::Vec<T, n_events> g;
     events(t, y, g);
     law_on = select(lanes, select(g[3] >= T(0.0), T(1.0), T(0.0)), law_on);

@@ -185,12 +185,22 @@ inline ModifiedEquinoctial<T> cartesian_to_mee(const CartesianState<T>& s,
 /// v = sqrt(mu/p) (-(g + sin L) f_hat + (f + cos L) g_hat) (Walker et al. 1985, with the frame of
 /// equinoctial_frame). Precondition: p > 0, 1 + f cos L + g sin L > 0.
 template <class T>
+inline CartesianState<T> mee_to_cartesian(const ModifiedEquinoctial<T>& m, const T& cL, const T& sL,
+                                          const elements_detail::arg_t<T>& mu,
+                                          Retro retro = Retro::prograde);
+template <class T>
 inline CartesianState<T> mee_to_cartesian(const ModifiedEquinoctial<T>& m,
                                           const elements_detail::arg_t<T>& mu,
                                           Retro retro = Retro::prograde) {
   using namespace elements_detail;
+  return mee_to_cartesian(m, T(ecos(m.L)), T(esin(m.L)), mu, retro);
+}
+/// The same with cos L and sin L given (m.L unused): for callers that already hold them.
+template <class T>
+inline CartesianState<T> mee_to_cartesian(const ModifiedEquinoctial<T>& m, const T& cL, const T& sL,
+                                          const elements_detail::arg_t<T>& mu, Retro retro) {
+  using namespace elements_detail;
   const EquinoctialFrame<T> fr = equinoctial_frame(m.h, m.k, retro);
-  const T cL = ecos(m.L), sL = esin(m.L);
   const T rmag = m.p_km / (1.0 + m.f * cL + m.g * sL);
   const T vs = lm::sqrt(mu / m.p_km);
   return {rmag * (cL * fr.f + sL * fr.g), vs * ((-(m.g + sL)) * fr.f + (m.f + cL) * fr.g)};

@@ -60,6 +60,22 @@ inline T sgn(const T& x) {
   return select(x > 0.0, T(1.0), select(x < 0.0, T(-1.0), T(0.0)));
 }
 
+/// x^e for the shaping exponents: small integer powers by multiplication and e = 1/2 by sqrt
+/// (pow is evaluated lane by lane on SIMD packs and was ~20 % of a held-control Q-law transfer,
+/// results/bench/README.md); other exponents by pow. Agrees with pow to an ulp or two.
+template <class T>
+inline T shaping_pow(const T& x, double e) {
+  if (e == 1.0) return x;
+  if (e == 2.0) return x * x;
+  if (e == 3.0) return x * x * x;
+  if (e == 4.0) {
+    const T x2 = x * x;
+    return x2 * x2;
+  }
+  if (e == 0.5) return lm::sqrt(x);
+  return lm::pow(x, T(e));
+}
+
 /// S_a and dS_a/da.
 template <class T>
 struct ScaleA {
@@ -71,9 +87,9 @@ inline ScaleA<T> scale_a(const T& a_km, double a_t_km, const QLawShaping& sh) {
   const T da = a_km - a_t_km;
   const double inv = 1.0 / (sh.m * a_t_km);
   const T u = lm::abs(da) * inv;
-  const T un = lm::pow(u, T(sh.n));
+  const T un = shaping_pow(u, sh.n);
   const T base = 1.0 + un;
-  const T s = lm::pow(base, T(1.0 / sh.r));
+  const T s = shaping_pow(base, 1.0 / sh.r);
   // dS/da = (1/r) base^(1/r - 1) n u^(n-1) sgn(da) / (m a_t), with u^(n-1) = u^n / u (0 at u = 0).
   const mask_t<T> pos = u > 0.0;
   const T un1 = select(pos, un / select(pos, u, T(1.0)), T(0.0));

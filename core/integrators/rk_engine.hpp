@@ -39,6 +39,17 @@ struct Settings {
   double fac_min = 0.2;   ///< smallest ratio h_new / h
   double fac_max = 10.0;  ///< largest ratio h_new / h
   long max_steps = 50'000'000;
+  /// Held-control scheme (held_engine.hpp): the control is held over segments of this many
+  /// radians of true longitude, each integrated in hold_substeps fixed steps.
+  double hold_step_rad = 5.0 * 3.14159265358979323846 / 180.0;
+  int hold_substeps = 1;
+  /// true: the thrust direction is held too (one law evaluation per segment); false: only the
+  /// modes (coasting, shadow, duty) are held and the law's direction is evaluated at each stage.
+  bool hold_direction = true;
+  /// true: a mode that flips within a segment is switched at the interpolated zero of its
+  /// switching function (the segment is flown in two parts); false: modes change only at
+  /// segment boundaries.
+  bool locate_switches = true;
 
   void validate(const std::string& where) const {
     require_positive(where, "rtol", rtol);
@@ -50,6 +61,8 @@ struct Settings {
     require_in_range(where, "safety", safety, 0.1, 1.0, "must lie in [0.1, 1]");
     require_in_range(where, "fac_min", fac_min, 0.01, 1.0, "must lie in [0.01, 1]");
     require_in_range(where, "fac_max", fac_max, 1.0, 100.0, "must lie in [1, 100]");
+    require_in_range(where, "hold_step_rad", hold_step_rad, 1e-6, 0.2, "must lie in [1e-6, 0.2] rad (0.2 rad = 11.5 deg)");
+    require_in_range(where, "hold_substeps", hold_substeps, 1, 64, "must be 1..64");
     if (max_steps <= 0)
       throw InputError(where, "max_steps", std::to_string(max_steps), "must be a positive integer");
   }

@@ -1,0 +1,432 @@
+#pragma once
+// The held-control scheme for many-revolution guided transfers: the guidance law is evaluated
+// once per segment of true longitude and its command (thrust direction in RIC, throttle) is held
+// over the segment, which is integrated with a fixed-step explicit Runge-Kutta method in the
+// modified equinoctial elements with the true longitude L as the independent variable.
+//
+// Why: with the law at every stage of an adaptive Cartesian DOP853 (rk_engine.hpp), a
+// GTO-to-GEO Q-law transfer costs ~24,000 step attempts, most of them spent on coasting switches
+// that chatter along sliding arcs (results/bench/README.md), and each attempt evaluates the law
+// 12 times. Holding the command over fixed segments is how the published Q-law tools fly it
+// (pyqlaw: the control held over 5 deg steps; Petropoulos 2004 and Varga & Perez 2016 hold it
+// over sub-arcs too): one law evaluation per segment, no sliding mode (a mode changes only at a
+// segment boundary), and the dynamics within a segment are smooth, so a fixed-step method is
+// exact to its order. With L as the independent variable (a regularisation: Betts, Practical
+// Methods for Optimal Control, 2nd ed., sec. 6.3) every revolution gets the same number of
+// segments whatever the eccentricity, and the elements are slow: dz/dL = (dz/dt) / (dL/dt),
+// dt/dL = 1 / (dL/dt), z = (p, f, g, h, k, t, m).
+//
+// The price is a discretisation of the control: switching instants are known to one segment and
+// the trajectory is that of a piecewise-constant control, a different (and slightly worse)
+// control than the continuous law. Its effect on a transfer is measured against the adaptive
+// scheme and against smaller segments in tests/core/test_held_engine.cpp and
+// results/bench/README.md.
+//
+// Interface: the same as ode::Engine (load_lane / prime / step / outcome / ...; the state y is
+// the system's, (p, f, g, h, k, L, m), and t() is time), so the batch engine (core/batch) runs it
+// through ode::EngineFor. System concept (GuidedSystem<T, Law, Formulation::mee>):
+//   Hold hold(t, y): the command to hold, decided at the segment's start;
+//   held_rates(t, y, cos L, sin L, hold, dy): dy/dt under the held command;
+//   terminal(t, y, g[3]): altitude floor, propellant, convergence (each ends the lane at the
+//   first segment end where it is <= 0);
+//   on_start(lanes, t, y).
+// Terminal conditions are checked at segment ends (their instants are known to one segment, as
+// in pyqlaw); the time limit is met exactly by shortening the last segment (secant iteration on
+// the segment length). A non-finite state ends the lane with Outcome::non_finite at its last good
+// state. Nothing allocates inside a step; a lane's arithmetic depends on its own data only.
+#include <array>
+#include <cmath>
+#include <vector>
+
+#include "core/integrators/rk_engine.hpp"
+
+namespace lotus::ode {
+
+/// Scheme tag: hold the control over segments of Settings::hold_step_rad of true longitude, each
+/// integrated with Settings::hold_substeps steps of the explicit table Inner (Rk4, Dopri5's or
+/// Dop853's high-order weights; embedded error weights unused).
+template <class Inner = Rk4>
+struct HeldLongitude {
+  using inner = Inner;
+};
+
+/// Dense output of the last segment in time: cubic Hermite on (y0, dy0/dt, y1, dy1/dt) under the
+/// held command (order 3; for recorded samples, not for locating events).
+template <class T, int N>
+struct HeldDense {
+  std::array<std::array<T, N>, 4> r{};
+  std::array<T, N> eval(const T& theta) const {
+    std::array<T, N> out;
+    const T t1 = T(1.0) - theta;
+    for (int q = 0; q < N; ++q) out[q] = r[0][q] + theta * (r[1][q] + t1 * (r[2][q] + theta * r[3][q]));
+    return out;
+  }
+};
+
+template <class T>
+struct SinCos {
+  T s, c;
+};
+/// sin and cos of a small angle, |x| <= 0.2 rad, by their Taylor series to x^15 and x^14 (the
+/// first omitted terms are below 0.2^16 / 16! = 3e-25): the same arithmetic on every lane type,
+/// so SIMD lanes equal scalar runs, and no lane-by-lane library call (the stage angles of a
+/// segment are the start's rotated by these).
+template <class T>
+inline SinCos<T> small_sincos(const T& x) {
+  const T x2 = x * x;
+  T s = T(-1.0 / 1307674368000.0);  // -1/15!
+  s = s * x2 + 1.0 / 6227020800.0;
+  s = s * x2 - 1.0 / 39916800.0;
+  s = s * x2 + 1.0 / 362880.0;
+  s = s * x2 - 1.0 / 5040.0;
+  s = s * x2 + 1.0 / 120.0;
+  s = s * x2 - 1.0 / 6.0;
+  s = x + x * x2 * s;
+  T c = T(-1.0 / 87178291200.0);  // -1/14!
+  c = c * x2 + 1.0 / 479001600.0;
+  c = c * x2 - 1.0 / 3628800.0;
+  c = c * x2 + 1.0 / 40320.0;
+  c = c * x2 - 1.0 / 720.0;
+  c = c * x2 + 1.0 / 24.0;
+  c = c * x2 - 0.5;
+  c = 1.0 + x2 * c;
+  return {s, c};
+}
+
+template <class Inner, class Sys, class T>
+class HeldEngine {
+ public:
+  static constexpr int N = Sys::dim;
+  static constexpr int S = Inner::stages;
+  static constexpr int W = width_v<T>;
+  static_assert(N == 7, "held-control scheme: state (p, f, g, h, k, L, m)");
+  using Y = Vec<T, N>;
+  using M = mask_t<T>;
+  using Hold = typename Sys::Hold;
+
+  HeldEngine(Sys& sys, const Settings& settings) : sys_(sys), set_(settings) {
+    set_.validate("integrator settings");
+    active_ = T(0.0) > T(1.0);
+    loaded_ = active_;
+    hold_valid_ = active_;
+    for (int l = 0; l < W; ++l) outcome_[l] = Outcome::time_limit;
+  }
+
+  void load_lane(int l, double t0, const std::array<double, N>& y0, double t_end) {
+    set_lane(t_, l, t0);
+    set_lane(t_end_, l, t_end);
+    set_lane(dir_, l, t_end >= t0 ? 1.0 : -1.0);
+    for (int q = 0; q < N; ++q) set_lane(y_[q], l, y0[q]);
+    set_lane(steps_, l, 0.0);
+    set_lane(loaded_, l, true);
+    set_lane(hold_valid_, l, false);
+    outcome_[l] = Outcome::running;
+  }
+
+  void prime() {
+    const M m = loaded_;
+    if (none(m)) return;
+    sys_.on_start(m, t_, y_);
+    loaded_ = m && !m;
+    M past = m && !m;
+    Vec<T, 3> g;
+    sys_.terminal(t_, y_, g);
+    const Outcome terminal_outcome[3] = {Outcome::altitude_floor, Outcome::propellant_exhausted, Outcome::converged};
+    for (int e = 0; e < 3; ++e) {
+      const M beyond = m && !past && (g[e] <= T(0.0));
+      for (int l = 0; l < W; ++l)
+        if (lane(beyond, l)) outcome_[l] = terminal_outcome[e];
+      past = past || beyond;
+    }
+    // backward flight: dt/dL < 0 is not a held-longitude segment (L always increases)
+    const M backward = m && !past && (dir_ < T(0.0));
+    for (int l = 0; l < W; ++l)
+      if (lane(backward, l)) outcome_[l] = Outcome::non_finite;
+    const M empty = m && !past && !backward && (t_ == t_end_);
+    for (int l = 0; l < W; ++l)
+      if (lane(empty, l)) outcome_[l] = Outcome::time_limit;
+    M bad = m && !m;
+    for (int q = 0; q < N; ++q) bad = bad || !is_finite(y_[q]);
+    for (int l = 0; l < W; ++l)
+      if (lane(m && bad && !past, l)) outcome_[l] = Outcome::non_finite;
+    active_ = (active_ || m) && !past && !backward && !empty && !bad;
+  }
+
+  void start(double t0, const std::array<double, N>& y0, double t_end) {
+    for (int l = 0; l < W; ++l) load_lane(l, t0, y0, t_end);
+    prime();
+  }
+
+  bool any_active() const { return any(active_); }
+  void run() {
+    while (any(active_)) step();
+  }
+
+  /// One segment on every active lane.
+  void step() {
+    const M act = active_;
+    // The command at the segment's start: cached from the previous segment's end (the same state),
+    // evaluated afresh for lanes loaded since.
+    if (any(act && !hold_valid_)) {
+      const M fresh_lanes = act && !hold_valid_;
+      cos_l_ = select(fresh_lanes, lm::cos(y_[5]), cos_l_);
+      sin_l_ = select(fresh_lanes, lm::sin(y_[5]), sin_l_);
+      Vec<T, 3> g0;
+      const Hold fresh = sys_.hold(t_, y_, cos_l_, sin_l_, g0);
+      merge_hold(fresh_lanes, fresh, hold_);
+      if constexpr (requires { sys_.set_modes(fresh_lanes, fresh); }) sys_.set_modes(fresh_lanes, fresh);
+    }
+    const Hold u0 = hold_;
+    const T h_std = T(set_.hold_step_rad);
+    Y y1;
+    T t1, c1, s1;
+    segment(act, t_, y_, cos_l_, sin_l_, u0, h_std, y1, t1, c1, s1);
+    T h_seg = h_std;
+    // The last segment of a lane that would pass its end time is shortened so that it ends there:
+    // t(h) is smooth, increasing and nearly linear in h, so the Illinois variant of regula falsi
+    // (Dowell & Jarratt 1971) on [0, h] converges in a few passes.
+    const T t_tol = T(1e-12) * (lm::abs(t_end_) + T(1.0));
+    M over = act && (t1 > t_end_);
+    if (any(over)) {
+      T h_lo = T(0.0), f_lo = t_ - t_end_, h_hi = h_std, f_hi = t1 - t_end_, side = T(0.0);
+      for (int it = 0; it < 30 && any(over); ++it) {
+        const T den = f_hi - f_lo;
+        T hc = h_lo - f_lo * (h_hi - h_lo) / select(den > T(0.0), den, T(1.0));
+        hc = select(over, lm::clamp(hc, h_lo, h_hi), h_std);
+        Y yc;
+        T tc, cc, sc;
+        segment(over, t_, y_, cos_l_, sin_l_, u0, hc, yc, tc, cc, sc);
+        detail::merge<T, N>(over, yc, y1);
+        t1 = select(over, tc, t1);
+        c1 = select(over, cc, c1);
+        s1 = select(over, sc, s1);
+        h_seg = select(over, hc, h_seg);
+        const T fc = tc - t_end_;
+        const M high = over && (fc > T(0.0));
+        const M low = over && !high;
+        f_lo = select(high && (side > T(0.0)), f_lo * 0.5, f_lo);  // hi moved twice: Illinois
+        f_hi = select(low && (side < T(0.0)), f_hi * 0.5, f_hi);
+        h_hi = select(high, hc, h_hi);
+        f_hi = select(high, fc, f_hi);
+        h_lo = select(low, hc, h_lo);
+        f_lo = select(low, fc, f_lo);
+        side = select(high, T(1.0), select(low, T(-1.0), side));
+        over = over && (lm::abs(fc) > t_tol);
+      }
+    }
+    // The command at the segment's end (the next segment's start). Where a mode flipped inside
+    // the segment, its switching function's zero is placed by linear interpolation in L,
+    // theta = s0 / (s0 - s1), and the segment is flown again in two parts: the old modes up to the
+    // switch, then the command of the switch point with the flipped mode, so a switch costs an
+    // error O(h^2) in its instant instead of O(h) (the same segment grid is kept: the next segment
+    // still starts at L0 + h).
+    Vec<T, 3> g;
+    Hold u1 = sys_.hold(t1, y1, c1, s1, g);
+    if (set_.locate_switches) {
+      T theta = T(2.0);
+      std::array<M, 3> flip;
+      for (int j = 0; j < 3; ++j) {
+        flip[j] = act && (u1.mode[j] != u0.mode[j]);
+        const T den = u0.sw[j] - u1.sw[j];
+        const T th = lm::clamp(u0.sw[j] / select(den != T(0.0), den, T(1.0)), T(0.0), T(1.0));
+        theta = select(flip[j], lm::min(theta, th), theta);
+      }
+      const M split = act && (theta <= T(1.0));
+      if (any(split)) {
+        const T h1 = select(split, theta * h_seg, T(0.0));
+        Y ya;
+        T ta, ca, sa;
+        segment(split, t_, y_, cos_l_, sin_l_, u0, h1, ya, ta, ca, sa);
+        // after the switch: the command of the segment's end (u1, evaluated on the unsplit
+        // flight: its state differs from the split one's by the thrust of a fraction of a
+        // segment, the order of what holding the command neglects anyway), with the first switch
+        // to flip in its post-crossing mode and the others as they were at the start; u1 is then
+        // also the next segment's command.
+        Hold um = u1;
+        for (int j = 0; j < 3; ++j) {
+          const T den = u0.sw[j] - u1.sw[j];
+          const T thj = lm::clamp(u0.sw[j] / select(den != T(0.0), den, T(1.0)), T(0.0), T(1.0));
+          const M first = split && flip[j] && (thj == theta);
+          um.mode[j] = select(first, u1.mode[j], u0.mode[j]);
+        }
+        um.on = um.mode[0] * um.mode[1] * um.mode[2];
+        Y yb;
+        T tb, cb, sb;
+        segment(split, ta, ya, ca, sa, um, h_seg - h1, yb, tb, cb, sb);
+        detail::merge<T, N>(split, yb, y1);
+        t1 = select(split, tb, t1);
+        c1 = select(split, cb, c1);
+        s1 = select(split, sb, s1);
+        // the terminal functions at the split flight's end
+        Vec<T, 3> gb;
+        sys_.terminal_cs(t1, y1, c1, s1, gb);
+        for (int e = 0; e < 3; ++e) g[e] = select(split, gb[e], g[e]);
+      }
+    }
+    const M reached_end = act && (t1 >= t_end_ - t_tol);
+    // non-finite: keep the last good state
+    M bad = act && !act;
+    for (int q = 0; q < N; ++q) bad = bad || !is_finite(y1[q]);
+    bad = bad || !is_finite(t1);
+    const M ok = act && !bad;
+    y_prev_ = y_;
+    t_prev_ = t_;
+    hold_last_ = u0;
+    dense_ready_ = false;
+    detail::merge<T, N>(ok, y1, y_);
+    t_ = select(ok, lm::min(t1, t_end_), t_);
+    h_last_ = t_ - t_prev_;
+    merge_hold(ok, u1, hold_);
+    // the system's modes: those of the next segment (what a sample taken before it reports)
+    if constexpr (requires { sys_.set_modes(ok, u1); }) sys_.set_modes(ok, u1);
+    cos_l_ = select(ok, c1, cos_l_);
+    sin_l_ = select(ok, s1, sin_l_);
+    hold_valid_ = hold_valid_ || ok;
+    steps_ = steps_ + select(ok, T(1.0), T(0.0));
+    finish(bad, Outcome::non_finite);
+    const Outcome terminal_outcome[3] = {Outcome::altitude_floor, Outcome::propellant_exhausted, Outcome::converged};
+    M done = ok && !ok;
+    for (int e = 0; e < 3; ++e) {
+      const M hit = ok && !done && (g[e] <= T(0.0));
+      finish(hit, terminal_outcome[e]);
+      done = done || hit;
+    }
+    finish(ok && !done && reached_end, Outcome::time_limit);
+    finish(active_ && (steps_ >= T(static_cast<double>(set_.max_steps))), Outcome::step_limit);
+  }
+
+  /// Dense output of the last segment in time (theta in [0, 1] over [t_prev, t]).
+  const HeldDense<T, N>& dense() {
+    if (!dense_ready_) {
+      dense_ready_ = true;
+      Y f0, f1;
+      sys_.held_rates(t_prev_, y_prev_, lm::cos(y_prev_[5]), lm::sin(y_prev_[5]), hold_last_, set_.hold_direction, f0);
+      sys_.held_rates(t_, y_, lm::cos(y_[5]), lm::sin(y_[5]), hold_last_, set_.hold_direction, f1);
+      const T h = h_last_;
+      for (int q = 0; q < N; ++q) {
+        const T dy = y_[q] - y_prev_[q];
+        dense_.r[0][q] = y_prev_[q];
+        dense_.r[1][q] = dy;
+        dense_.r[2][q] = h * f0[q] - dy;
+        dense_.r[3][q] = dy - h * f1[q] - dense_.r[2][q];
+      }
+    }
+    return dense_;
+  }
+  T last_step_start() const { return t_prev_; }
+  T last_step_size() const { return h_last_; }
+
+  const T& t() const { return t_; }
+  const Y& y() const { return y_; }
+  Outcome outcome(int l = 0) const { return outcome_[l]; }
+  long steps(int l = 0) const { return static_cast<long>(lane(steps_, l)); }
+  long rejected(int = 0) const { return 0; }
+  long fevals() const { return fevals_; }
+  M active() const { return active_; }
+  Sys& system() { return sys_; }
+  /// The command held over the last segment (for diagnostics and sampled output).
+  const Hold& last_hold() const { return hold_last_; }
+
+ private:
+  void finish(const M& m, Outcome o) {
+    if (none(m)) return;
+    for (int l = 0; l < W; ++l)
+      if (lane(m, l)) outcome_[l] = o;
+    active_ = active_ && !m;
+  }
+
+  /// d(z)/dL at true longitude (cos_l, sin_l) for the system state y (y[5] = L) and time t:
+  /// components 0-4 and 6 divided by dL/dt, component 5 (the slot of L in y) becomes dt/dL.
+  void dz_dl(const T& t, const Y& y, const T& cos_l, const T& sin_l, const Hold& u, Y& dz) const {
+    Y dy;
+    sys_.held_rates(t, y, cos_l, sin_l, u, set_.hold_direction, dy);
+    const T dt_dl = T(1.0) / dy[5];
+    for (int q = 0; q < N; ++q) dz[q] = dy[q] * dt_dl;
+    dz[5] = dt_dl;
+  }
+
+  /// Integrates a segment of length h (rad, per lane) from (t0, y0) on lanes m under the held
+  /// command u; writes the state at its end (y1[5] = L0 + h) and the time t1. Lanes outside m get
+  /// y0 and t0. Standard segments (h = hold_step_rad) take the stage angles from the rotation
+  /// table, others (the shortened last segment, the parts of a split one) from the library.
+  void segment(const M& m, const T& t0, const Y& y0, const T& c0, const T& s0, const Hold& u, const T& h, Y& y1,
+               T& t1, T& c1, T& s1) {
+    const int nsub = set_.hold_substeps;
+    const T hs = h * (1.0 / nsub);
+    // z: y with t in the slot of L; L tracked separately
+    Y z = y0;
+    z[5] = t0;
+    T l0 = y0[5];
+    std::array<Y, S> k;
+    for (int j = 0; j < nsub; ++j) {
+      detail::static_for<S>([&](auto ic) {
+        constexpr std::size_t i = decltype(ic)::value;
+        Y zs;
+        for (int q = 0; q < N; ++q) {
+          T acc = T(0.0);
+          detail::static_for<i>([&](auto jc) {
+            constexpr double aij = Inner::a[i][decltype(jc)::value];
+            if constexpr (aij != 0.0) acc = acc + aij * k[decltype(jc)::value][q];
+          });
+          zs[q] = z[q] + hs * acc;
+        }
+        // the stage's angle: (cos, sin)(L0) rotated by the offset (j + c_i) h_sub (small_sincos)
+        const T l_stage = l0 + Inner::c[i] * hs;
+        const SinCos<T> rot = small_sincos(T(double(j) + Inner::c[i]) * hs);
+        const T cl = c0 * rot.c - s0 * rot.s;
+        const T sl = s0 * rot.c + c0 * rot.s;
+        Y ys = zs;
+        ys[5] = l_stage;
+        dz_dl(zs[5], ys, cl, sl, u, k[i]);
+        ++fevals_;
+      });
+      for (int q = 0; q < N; ++q) {
+        T acc = T(0.0);
+        detail::static_for<S>([&](auto jc) {
+          constexpr double bj = Inner::b[decltype(jc)::value];
+          if constexpr (bj != 0.0) acc = acc + bj * k[decltype(jc)::value][q];
+        });
+        z[q] = z[q] + hs * acc;
+      }
+      l0 = l0 + hs;
+    }
+    t1 = select(m, z[5], t0);
+    z[5] = y0[5] + h;
+    for (int q = 0; q < N; ++q) y1[q] = select(m, z[q], y0[q]);
+    // cos, sin at the end: rotated by the whole segment (the rounding this adds per segment,
+    // ~1e-16, is a random walk: ~1e-14 after 10^4 segments)
+    const SinCos<T> rot = small_sincos(h);
+    c1 = select(m, c0 * rot.c - s0 * rot.s, c0);
+    s1 = select(m, s0 * rot.c + c0 * rot.s, s0);
+  }
+
+  static void merge_hold(const M& m, const Hold& src, Hold& dst) {
+    dst.dir_ric.x = select(m, src.dir_ric.x, dst.dir_ric.x);
+    dst.dir_ric.y = select(m, src.dir_ric.y, dst.dir_ric.y);
+    dst.dir_ric.z = select(m, src.dir_ric.z, dst.dir_ric.z);
+    dst.on = select(m, src.on, dst.on);
+    for (int j = 0; j < 3; ++j) {
+      dst.sw[j] = select(m, src.sw[j], dst.sw[j]);
+      dst.mode[j] = select(m, src.mode[j], dst.mode[j]);
+    }
+  }
+
+  Sys& sys_;
+  Settings set_;
+  T t_{}, t_end_{}, dir_{1.0}, t_prev_{}, h_last_{}, cos_l_{1.0}, sin_l_{};
+  Y y_{}, y_prev_{};
+  M active_{}, loaded_{}, hold_valid_{};
+  T steps_{};
+  Hold hold_{}, hold_last_{};
+  long fevals_ = 0;
+  Outcome outcome_[W];
+  HeldDense<T, N> dense_{};
+  bool dense_ready_ = false;
+};
+
+template <class Inner, class Sys, class T>
+struct EngineFor<HeldLongitude<Inner>, Sys, T> {
+  using type = HeldEngine<Inner, Sys, T>;
+};
+
+}  // namespace lotus::ode
