@@ -14,12 +14,11 @@
 #include "core/elements/mean_elements.hpp"
 #include "core/maneuvers/impulsive.hpp"
 #include "core/relative/cw.hpp"
-#include "core/sgp4/tle.hpp"
-#include "core/sgp4/tle_gcrf.hpp"
 #include "core/time/time.hpp"
 #include "studies/forces/presets.hpp"
 #include "studies/mission/flight.hpp"
 #include "studies/mission/guided_leg.hpp"
+#include "studies/mission/leg_setup.hpp"
 
 namespace lotus::studies {
 
@@ -147,14 +146,8 @@ struct Mission {
   /// (256 samples): the mean a to first order in J2 (the short-period terms average to zero over
   /// a revolution: Brouwer 1959, Kozai 1959), in any force model; two-body: the osculating a.
   double mean_a(const Body& b, const ForceModel& fm) const {
-    const double a_osc = cartesian_to_keplerian(b.s, mu).a_km;
-    if (!mean_planning) return a_osc;
-    const double period = two_pi * std::sqrt(a_osc * a_osc * a_osc / mu);
-    double sum = 0.0;
-    int n = 0;
-    coast(fc, fm, b, b.t_s + period, [&](const Body& s) { sum += cartesian_to_keplerian(s.s, mu).a_km; ++n; },
-          period / 256.0);
-    return n > 0 ? sum / n : a_osc;
+    if (!mean_planning) return cartesian_to_keplerian(b.s, mu).a_km;
+    return orbit_mean_a_km(fc, fm, b, mu);  // studies/mission/leg_setup.hpp
   }
 
   /// The radius and speed the Hohmann formulas take at b: the osculating ones shifted by the
@@ -603,17 +596,7 @@ struct Mission {
 
   // ---- set-up ------------------------------------------------------------------------------
   CartesianState<double> initial_state(const OrbitSpec& o, const std::string& field) const {
-    if (o.tle_line1 && o.tle_line2) {
-      const sgp4::Tle tle = sgp4::parse_tle(*o.tle_line1, *o.tle_line2, sc.file + ": " + field);
-      const sgp4::Sgp4 prop(tle);
-      const sgp4::GcrfState g = sgp4::state_gcrf(prop, fc.epoch_tt_s, eop_table());
-      if (!g.ok())
-        throw InputError(sc.file, field + ".tle_line1", *o.tle_line1,
-                         fmt::format("an element set SGP4 can propagate to the epoch ({})", sgp4::describe(g.status)));
-      return g.state;
-    }
-    return keplerian_to_cartesian(Keplerian<double>{o.a_km, o.e, o.i_deg * rad_per_deg, o.raan_deg * rad_per_deg, o.argp_deg * rad_per_deg,
-                                                    o.ta_deg * rad_per_deg}, mu);
+    return studies::initial_state(sc, o, field, fc.epoch_tt_s, mu);  // studies/mission/leg_setup.hpp
   }
 
   void set_up() {
@@ -650,14 +633,7 @@ struct Mission {
   /// the scenario's a_km (three fixed-point corrections; the map is the identity plus a
   /// short-period offset of a few km). A TLE is taken as it is.
   CartesianState<double> mean_start(const OrbitSpec& o, const CartesianState<double>& s0, const ForceModel& fm) const {
-    if (!mean_planning || (o.tle_line1 && o.tle_line2)) return s0;
-    Keplerian<double> k{o.a_km, o.e, o.i_deg * rad_per_deg, o.raan_deg * rad_per_deg, o.argp_deg * rad_per_deg, o.ta_deg * rad_per_deg};
-    CartesianState<double> s = s0;
-    for (int it = 0; it < 3; ++it) {
-      k.a_km += o.a_km - mean_a(Body{0.0, s, 1.0}, fm);
-      s = keplerian_to_cartesian(k, mu);
-    }
-    return s;
+    return studies::mean_start(o, s0, fc, fm, mu, mean_planning);  // studies/mission/leg_setup.hpp
   }
 
   void finish_phase(PhaseResult& pr, const Body& b) {
@@ -716,15 +692,14 @@ struct Mission {
           // full fidelity its last re-flight still ends at the step limit (measured: 687.9 m/s,
           // 1.97 d, plane 0.011 deg off at the limit), so the DAG keeps its a, e, i targets here
           // and its plane error is reported.
-          const Keplerian<double> kt = cartesian_to_keplerian(target->at(start.t_s), mu);
-          const bool has_j2 = fm_chaser.field ? true : fm_chaser.gravity.n_max >= 2;
-          const Keplerian<double> tgt{target_a_km, sc.target.orbit.e, sc.target.orbit.i_deg * rad_per_deg,
-                                      has_j2 ? kt.raan : sc.target.orbit.raan_deg * rad_per_deg, 0.0, 0.0};
-          const double node_rate = j2_node_rate_rad_s(mu, re, fm_chaser.gravity.model.j[2], target_a_km,
-                                                      sc.target.orbit.e, sc.target.orbit.i_deg * rad_per_deg);
+          // (studies/mission/leg_setup.hpp moving_node_target; lotus pareto aims its Q-law the same way.)
+          const NodeTarget nt = moving_node_target(
+              {target_a_km, sc.target.orbit.e, sc.target.orbit.i_deg * rad_per_deg,
+               sc.target.orbit.raan_deg * rad_per_deg, 0.0, 0.0},
+              target->at(start.t_s), fm_chaser);
           LegOutput leg = fly_transfer_leg(m, ph, fm_chaser, fc.epoch_tt_s, sc.thruster, {start.t_s, start.s, start.mass_kg},
-                                           tgt, primary.burns, sc.output.sample_s, 30.0,
-                                           m == "qlaw" && has_j2 ? node_rate : std::numeric_limits<double>::quiet_NaN());
+                                           nt.target, primary.burns, sc.output.sample_s, 30.0,
+                                           m == "qlaw" ? nt.raan_rate_rad_s : std::numeric_limits<double>::quiet_NaN());
           alt = leg.result;
           alt.name = ph.name + " (" + m + ")";
         }

@@ -10,11 +10,10 @@
 #include "core/elements/elements.hpp"
 #include "core/errors/input_error.hpp"
 #include "core/maneuvers/impulsive.hpp"
-#include "core/sgp4/tle.hpp"
-#include "core/sgp4/tle_gcrf.hpp"
+#include "core/propulsion/thruster.hpp"
 #include "core/time/time.hpp"
 #include "optim/impulsive/impulsive_transfer.hpp"
-#include "studies/forces/presets.hpp"
+#include "studies/mission/leg_setup.hpp"
 #include "studies/scenario/scenario_file.hpp"
 
 namespace lotus::studies {
@@ -24,23 +23,10 @@ namespace {
 constexpr const char* kWhere = "lotus optimize";
 
 /// The orbit of a scenario at its epoch in GCRF (elements: osculating, two-body mu; TLE: SGP4 and
-/// TEME -> GCRF, as the mission runner does).
+/// TEME -> GCRF): the mission runner's set-up, studies/mission/leg_setup.hpp.
 CartesianState<double> orbit_state(const Scenario& sc, const OrbitSpec& o, const std::string& field,
                                    double mu) {
-  if (o.tle_line1 && o.tle_line2) {
-    const sgp4::Tle tle = sgp4::parse_tle(*o.tle_line1, *o.tle_line2, sc.file + ": " + field);
-    const sgp4::Sgp4 prop(tle);
-    const sgp4::GcrfState g = sgp4::state_gcrf(prop, iso8601_to_tt_s(sc.epoch_utc), eop_table());
-    if (!g.ok())
-      throw InputError(sc.file, field + ".tle_line1", *o.tle_line1,
-                       fmt::format("an element set SGP4 can propagate to the epoch ({})",
-                                   sgp4::describe(g.status)));
-    return g.state;
-  }
-  return keplerian_to_cartesian(Keplerian<double>{o.a_km, o.e, o.i_deg * rad_per_deg,
-                                                  o.raan_deg * rad_per_deg,
-                                                  o.argp_deg * rad_per_deg, o.ta_deg * rad_per_deg},
-                                mu);
+  return initial_state(sc, o, field, iso8601_to_tt_s(sc.epoch_utc), mu);
 }
 
 nlohmann::json burns_json(const std::vector<optim::ImpulsiveBurn>& burns) {
@@ -98,8 +84,9 @@ int run_optimize(const OptimizeOptions& opt, std::ostream& out) {
                             plane_change_dv(circular_speed(mu, target.a_km), theta);
 
   const double m0 = sc.chaser.dry_mass_kg + sc.chaser.propellant_kg;
-  const double c_m_s = sc.thruster.isp_s * g0_m_s2;
-  const auto propellant = [&](double dv_km_s) { return m0 * (1.0 - std::exp(-dv_km_s * 1e3 / c_m_s)); };
+  // Rocket equation mp = m0 (1 - exp(-dv / (Isp g0))) (core/propulsion/thruster.hpp).
+  const Thruster thruster(sc.thruster.thrust_n, sc.thruster.isp_s);
+  const auto propellant = [&](double dv_km_s) { return thruster.propellant_for_dv_kg(m0, dv_km_s * 1e3); };
   const double dv = r.total_dv_km_s;
   const bool ok = optim::converged(r.status) && r.feasible;
 

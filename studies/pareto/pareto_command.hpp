@@ -3,42 +3,77 @@
 // transfer leg, for the DAG law and the Q-law (studies/mission/guided_leg.hpp), as Pareto fronts.
 //
 // The leg: the scenario's first phase, which must be its transfer, flown from the chaser's start
-// (after the phase's coast_before_s) to the target's a, e, i (the Q-law also holds the target's
-// RAAN), set up as studies/mission/mission_runner.cpp sets up its `compare` legs: the scenario's
-// epoch, the force preset (or --forces) for the chaser's body, the start mass dry + propellant, the
-// orbit averaged start with semi_major_axis = "mean", the scenario's thruster. The law settings
-// are those of the phase's [phase.law] table except the decision variables:
-//   x = (eta_min, w_e, w_i), w_a = 1 (only the ratios of the weights steer);
+// (after the phase's coast_before_s) to the target's a, e, i, set up as studies/mission/
+// mission_runner.cpp sets up its `compare` legs (the shared functions of studies/mission/
+// leg_setup.hpp): the scenario's epoch, the force preset (or --forces) for the chaser's body, the
+// start mass dry + propellant, the orbit averaged start with semi_major_axis = "mean", the
+// scenario's thruster. The law settings are those of the phase's [phase.law] table except the
+// decision variables.
+//
+// The target's node (--qlaw-node):
+//   moving (default): under forces with J2 the Q-law aims at the debris's plane where it will be at
+//     the stop, as `lotus run` does (leg_setup.hpp moving_node_target: the debris's osculating RAAN
+//     at the leg's start and its secular J2 nodal rate -3/2 n J2 (Re/p)^2 cos i, Vallado eq. 9-41;
+//     fly_transfer_leg's target_raan_rate_rad_s: re-flown to the stop time, the stop also requires
+//     the mean RAAN within i_tol_deg). Without J2 the node does not move: the same as fixed.
+//   fixed: the Q-law holds the RAAN of the epoch (the scenario's raan_deg), as before; J2 moves the
+//     debris's node by ~1 deg/day meanwhile.
+//   The DAG leaves the RAAN free in both (as in `lotus run`, whose moving-node DAG does not converge
+//   at full fidelity); each leg reports its plane error at the stop (plane_error_deg, below).
+//
+// Decision variables (x, in this order; the optional ones only when their flag gives a range):
 //   eta_min in [0, 0.95] for the DAG (its efficiency threshold), [0, 0.9] for the Q-law (its
-//   relative effectivity threshold): the coasting threshold; w_e, w_i in [0.2, 3].
-// Objectives (both minimised): time of flight [d] and propellant [kg]. Constraint: the leg
-// converged (outcome "completed") within the law's max_duration_s.
+//     relative effectivity threshold): the coasting threshold; w_e, w_i in [0.2, 3]; w_a = 1 (only
+//     the ratios of the weights steer);
+//   thrust_n (--thrust-n LO:HI) [N]: the thrust level. The scenario's thruster gives one rated
+//     thrust (thruster.thrust_n: 0.1 N for debris_chase.toml) and no throttle range of its own; a
+//     throttle is a fraction in [0, 1] of it (core/propulsion/thruster.hpp), so the valid range is
+//     0 < LO <= HI <= the rated thrust. The mass flow follows at the scenario's Isp:
+//     mdot = F / (Isp g0). One value (--thrust-n F, or LO = HI) flies every leg at F without adding
+//     a variable.
+//   start_delay_days (--start-delay-days LO:HI) [d], 0 <= LO <= HI <= the law's max_duration_s:
+//     the chaser and the debris coast (free flight under the same forces as the leg: the chaser's
+//     preset for the chaser, the preset with the debris's body for the debris) from the nominal
+//     start to start + delay, and the leg starts there: the node geometry changes with the delay
+//     (the chaser's and the debris's nodes drift at different J2 rates, ~0.83 and ~1.02 deg/day on
+//     this mission). One value: a fixed delay.
+// Objectives (both minimised): time of flight [d] = start delay + leg duration (the time from the
+// nominal start to the arrival: a wait is mission time, so a delay that shortens the leg must not
+// look free), and propellant [kg]. Both the leg duration (leg_days) and the delay are reported.
+// Constraint: the leg converged (outcome "completed") within the law's max_duration_s.
 //
 // Method, per law:
 //   1. NSGA-II (optim/moo/pareto.hpp; seeded; the scenario's own law settings, clamped into the
-//      box, are one individual of the initial population); each generation's legs are flown in
-//      parallel (tbb::parallel_for, one fly_transfer_leg per case, results stored by index: the
-//      same for any thread count). The front written is the non-dominated set of EVERY converged
-//      leg the run flew (an archive), not only of the final population; both sizes are reported.
+//      box, with the rated thrust and no delay clamped into theirs, are one individual of the
+//      initial population); each generation's legs are flown in parallel (tbb::parallel_for, one
+//      fly_transfer_leg per case, results stored by index: the same for any thread count). The
+//      front written is the non-dominated set of EVERY converged leg the run flew (an archive),
+//      not only of the final population; both sizes are reported.
 //   2. Epsilon-constraint refinement: for eps_points values of eps evenly spaced over the front's
 //      time of flight (its shortest to its longest), minimise propellant subject to
 //      tof <= eps (and converged) with NLopt's derivative-free COBYLA (optim/nlopt) on the box
-//      scaled to [0, 1]^3, from the front point of least propellant meeting eps. The point kept is
+//      scaled to [0, 1]^n, from the front point of least propellant meeting eps. The point kept is
 //      the best feasible leg the search flew (never worse than its start). The eps problems run
 //      in parallel, each one serially.
+// Plane error of a leg (plane_error_deg): the angle at the stop between the chaser's orbit plane
+// (first-order J2 mean plane under J2, mean_state_j2; osculating otherwise) and the debris's plane
+// at the stop, inclination i_target and node moved at the secular J2 rate from its osculating
+// value at the leg's start (the model fly_transfer_leg aims with).
 // Hypervolume: of each front against one reference point (hv_reference: tof [d], propellant [kg],
 // the same for both laws so that their values compare; points beyond it add nothing).
 // Bounds reported beside the fronts: the impulsive optimum (Hohmann with the optimal split of the
 // plane change, core/maneuvers/impulsive.hpp hohmann_plane_change_optimal, between the scenario's
 // chaser and target a_km, plane change |i_target - i_chaser|) and Edelbaum's always-thrusting
 // low-thrust value (edelbaum_dv), each also as propellant from the leg's start mass at the
-// thruster's Isp (rocket equation). No leg can use less propellant than the impulsive optimum.
+// thruster's Isp (rocket equation, Thruster::propellant_for_dv_kg). No leg can use less propellant
+// than the impulsive optimum; neither depends on the thrust level.
 //
 // Outputs in out_dir: front_<law>.csv (non-dominated legs, by time of flight, with their
 // parameters), eps_<law>.csv (one row per eps), summary.json (what the JSON summary prints: settings,
 // front sizes, hypervolumes, each front's fastest and least-propellant legs, bounds, eps results,
 // file names; the front points are in the CSV files only). The figure: studies/pareto/
 // plot_pareto.py OUT_DIR (python3 with matplotlib) writes OUT_DIR/pareto.png.
+// Command-line flags beyond those of studies/cli/main.cpp: studies/pareto/pareto_cli.hpp.
 #include <array>
 #include <cstdint>
 #include <functional>
@@ -46,6 +81,8 @@
 #include <optional>
 #include <string>
 #include <vector>
+
+#include "core/elements/elements.hpp"
 
 namespace lotus::studies {
 
@@ -60,6 +97,9 @@ struct ParetoOptions {
   int eps_points = 8;                      ///< epsilon-constraint values per law (0: no refinement)
   int eps_max_evaluations = 40;            ///< COBYLA's budget per eps
   std::array<double, 2> hv_reference = {8.0, 8.0};  ///< tof [d], propellant [kg]
+  std::string qlaw_node = "moving";        ///< --qlaw-node: moving | fixed (see above)
+  std::string thrust_n;                    ///< --thrust-n: "" (the rated thrust), "F" or "LO:HI" [N]
+  std::string start_delay_days;            ///< --start-delay-days: "" (none), "D" or "LO:HI" [d]
   int threads = 0;                         ///< 0: all cores
   bool json = false;                       ///< print the JSON summary on stdout
   bool quiet = false;                      ///< no progress lines (on stderr)
@@ -68,7 +108,14 @@ struct ParetoOptions {
 /// One flown leg.
 struct ParetoLeg {
   double eta_min = 0.0, w_a = 1.0, w_e = 1.0, w_i = 1.0;
-  double tof_days = 0.0, propellant_kg = 0.0, dv_m_s = 0.0;
+  double thrust_n = 0.0;          ///< thrust level flown
+  double start_delay_days = 0.0;  ///< coast before the leg
+  double tof_days = 0.0;          ///< objective: start_delay_days + leg_days
+  double leg_days = 0.0;          ///< the leg's own duration
+  double propellant_kg = 0.0, dv_m_s = 0.0;
+  double plane_error_deg = 0.0;   ///< to the debris's plane at the stop (see above)
+  double t_end_s = 0.0;           ///< the stop, s from the scenario epoch
+  CartesianState<double> final_state{};  ///< the chaser's at the stop (GCRF)
   std::string outcome;     ///< "completed" when converged, else how it ended
   std::size_t generation = 0;  ///< NSGA-II generation it was flown in
   bool converged() const { return outcome == "completed"; }
@@ -82,9 +129,17 @@ struct EpsConstraintPoint {
   std::size_t evaluations = 0;
 };
 
+/// One decision variable and its box.
+struct ParetoVariable {
+  std::string name;  ///< eta_min | w_e | w_i | thrust_n | start_delay_days
+  double lo = 0.0, hi = 0.0;
+};
+
 struct LawFront {
   std::string law;
   std::array<double, 2> eta_bounds{};         ///< eta_min's box
+  std::vector<ParetoVariable> variables;      ///< x's layout and box
+  std::string node;                           ///< the Q-law's node in effect: moving | fixed | free (DAG)
   std::vector<ParetoLeg> front;               ///< non-dominated converged legs, by tof
   std::size_t final_population_front = 0;     ///< feasible first-front members of the last population
   double hypervolume = 0.0;                   ///< of `front` against hv_reference [d kg]
@@ -96,12 +151,24 @@ struct LawFront {
 struct ParetoResult {
   std::string scenario, forces;
   double start_mass_kg = 0.0, isp_s = 0.0;
+  double rated_thrust_n = 0.0;            ///< the scenario's thruster.thrust_n
+  std::string qlaw_node;                  ///< as asked (--qlaw-node)
+  double debris_node_rate_deg_day = 0.0;  ///< secular J2 rate of the debris's node (0 without J2)
   double impulsive_dv_m_s = 0.0, impulsive_propellant_kg = 0.0;
   double edelbaum_dv_m_s = 0.0, edelbaum_propellant_kg = 0.0;
   std::array<double, 2> hv_reference{};
   std::vector<LawFront> laws;
   std::string summary_json;  ///< file name
 };
+
+/// The decision variables of `law` for these options, in x's order (options validated as by
+/// run_pareto; the thrust range needs the scenario: its rated thrust).
+std::vector<ParetoVariable> pareto_variables(const ParetoOptions& opt, const std::string& law);
+
+/// Flies the study's leg (as run_pareto does) for each decision vector xs[k] (pareto_variables'
+/// order, inside the box), in parallel, stored by index. For tests and scratch studies.
+std::vector<ParetoLeg> fly_pareto_legs(const ParetoOptions& opt, const std::string& law,
+                                       const std::vector<std::vector<double>>& xs);
 
 /// Runs the study and writes the files (see the header comment). Bad options or scenario values
 /// are InputErrors naming the option or field. `log` gets progress lines (may be empty).

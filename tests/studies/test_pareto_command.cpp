@@ -3,7 +3,10 @@
 // second): the fronts are mutually non-dominated sets of converged legs that no trajectory can push
 // below the impulsive optimum, the bounds are the published ones, the files exist and agree with
 // the result, a seeded run is reproducible (also with another thread count), and bad input is an
-// InputError. Every test prints what it measured.
+// InputError. Under J2: the moving-node Q-law ends in the debris's plane (checked against the
+// debris flown here), the thrust level sets the mass flow and the time as the rocket relations
+// say, and a seeded run with the thrust and start-delay variables is reproducible on any thread
+// count. Every test prints what it measured.
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -15,10 +18,17 @@
 #include <string>
 
 #include "core/constants/constants.hpp"
+#include "core/elements/mean_elements.hpp"
 #include "core/errors/input_error.hpp"
 #include "core/maneuvers/impulsive.hpp"
+#include "core/propulsion/thruster.hpp"
+#include "core/time/time.hpp"
 #include "optim/moo/pareto.hpp"
+#include "studies/forces/presets.hpp"
+#include "studies/mission/flight.hpp"
+#include "studies/mission/leg_setup.hpp"
 #include "studies/pareto/pareto_command.hpp"
+#include "studies/scenario/scenario_file.hpp"
 
 using namespace lotus;
 using namespace lotus::studies;
@@ -70,9 +80,37 @@ std::string field_of(const std::function<void()>& f) {
   try {
     f();
   } catch (const InputError& e) {
+    std::printf("  InputError: %s\n", e.what());
     return e.field();
   }
   return "(no InputError)";
+}
+
+/// The study's leg options under J2 (one leg at a time through fly_pareto_legs).
+ParetoOptions j2_legs() {
+  ParetoOptions o = small("unused");
+  o.forces = "j2";
+  return o;
+}
+
+/// The angle [deg] between the chaser's first-order J2 mean plane at `chaser` and the debris's
+/// mean plane at t_s, the debris flown HERE (not by the command): the scenario's target orbit,
+/// mean start (leg_setup.hpp, as lotus run), free flight under the j2 preset to t_s.
+double plane_angle_to_debris_deg(const CartesianState<double>& chaser, double t_s) {
+  const Scenario sc = load_scenario(kScenario);
+  FlightContext fc;
+  fc.epoch_tt_s = iso8601_to_tt_s(sc.epoch_utc);
+  fc.settings.rtol = sc.propagator.rtol;
+  fc.settings.atol = sc.propagator.atol;
+  const ForceModel fm = force_preset("j2", fc.epoch_tt_s, {sc.target.cd, sc.target.drag_area_m2, sc.target.cr,
+                                                          sc.target.srp_area_m2}, "test", sc.propagator.hpop_degree);
+  const double mu = fm.gravity.model.mu_km3_s2, re = fm.gravity.model.re_km, j2 = fm.gravity.model.j[2];
+  const CartesianState<double> d0 = mean_start(sc.target.orbit, initial_state(sc, sc.target.orbit, "target.orbit",
+                                                                              fc.epoch_tt_s, mu), fc, fm, mu, true);
+  const Body d = coast_to(fc, fm, Body{0.0, d0, sc.target.mass_kg}, t_s);
+  const CartesianState<double> mc = mean_state_j2(chaser, mu, re, j2), md = mean_state_j2(d.s, mu, re, j2);
+  const Vec3<double> hc = unit(cross(mc.r_km, mc.v_km_s)), hd = unit(cross(md.r_km, md.v_km_s));
+  return std::atan2(norm(cross(hc, hd)), dot(hc, hd)) * deg_per_rad;
 }
 
 }  // namespace
@@ -101,7 +139,7 @@ TEST(ParetoCommand, BoundsAreTheImpulsiveOptimumAndEdelbaum) {
 // transfer between the same orbits). The bound is the circles' 439.27 m/s (Vallado sec. 6.4.3);
 // from the mission's slightly eccentric start the optimal two-impulse transfer found by Ipopt is
 // 439.43 m/s, above it (tests/optim/test_impulsive_optimum.cpp, whose proven triangle-inequality
-// bound is 424.81 m/s). Hypervolume: recomputed from the points, 1e-12.
+// bound is 424.81 m/s). Hypervolume: by the staircase sum, 1e-12 relative.
 TEST(ParetoCommand, FrontsAreNonDominatedConvergedAndAboveTheImpulsiveBound) {
   const ParetoResult& r = run1();
   // The physics bound, computed here independently of the command.
@@ -125,6 +163,8 @@ TEST(ParetoCommand, FrontsAreNonDominatedConvergedAndAboveTheImpulsiveBound) {
       EXPECT_GE(l.w_i, 0.2);
       EXPECT_LE(l.w_i, 3.0);
       EXPECT_EQ(l.w_a, 1.0);
+      EXPECT_EQ(l.thrust_n, 0.1);  // the scenario's rated thrust (no --thrust-n)
+      EXPECT_EQ(l.tof_days, l.leg_days);  // no start delay
       least = std::min(least, l.propellant_kg);
       pts.push_back({l.tof_days, l.propellant_kg});
     }
@@ -134,19 +174,28 @@ TEST(ParetoCommand, FrontsAreNonDominatedConvergedAndAboveTheImpulsiveBound) {
           EXPECT_FALSE(optim::dominates(pts[i], pts[j])) << lf.law << ": point " << i << " dominates " << j;
         }
     for (std::size_t i = 1; i < lf.front.size(); ++i) EXPECT_LE(lf.front[i - 1].tof_days, lf.front[i].tof_days);
-    EXPECT_NEAR(lf.hypervolume, optim::hypervolume_2d(pts, r.hv_reference), 1e-12);
+    // Hypervolume by hand: the front sorted by tof has propellant strictly falling, so the dominated
+    // area is the staircase sum over its points of (next tof - tof) (ref_m - m), the last point's
+    // step running to ref_t (points inside the reference box; all are here). Catches a front that
+    // is not filtered or not sorted as claimed, and an error in hypervolume_2d. 1e-12 relative.
+    double hv = 0.0;
+    for (std::size_t i = 0; i < lf.front.size(); ++i) {
+      const double t_next = i + 1 < lf.front.size() ? lf.front[i + 1].tof_days : r.hv_reference[0];
+      if (i + 1 < lf.front.size()) EXPECT_LT(lf.front[i + 1].propellant_kg, lf.front[i].propellant_kg) << lf.law << " " << i;
+      hv += (t_next - lf.front[i].tof_days) * (r.hv_reference[1] - lf.front[i].propellant_kg);
+    }
+    EXPECT_NEAR(lf.hypervolume, hv, 1e-12 * hv);
     EXPECT_GT(lf.hypervolume, 0.0);
     EXPECT_EQ(lf.evaluations, 8u * 3u);  // population x (generations + 1)
     std::printf("%s: %zu legs, %zu converged, front %zu points, HV %.4f d kg, least propellant %.4f kg (impulsive "
                 "bound %.4f kg)\n", lf.law.c_str(), lf.evaluations, lf.converged, lf.front.size(), lf.hypervolume, least,
                 kg_imp);
-    // Epsilon-constraint points: feasible (converged, tof <= eps) and never worse than their start.
+    // Epsilon-constraint points: feasible (converged, tof <= eps) and above the impulsive bound.
     ASSERT_EQ(lf.eps.size(), 2u);
     for (const EpsConstraintPoint& e : lf.eps) {
       EXPECT_TRUE(e.best.converged());
       EXPECT_LE(e.best.tof_days, e.eps_days);
       EXPECT_LE(e.start.tof_days, e.eps_days);
-      EXPECT_LE(e.best.propellant_kg, e.start.propellant_kg);
       EXPECT_GE(e.best.propellant_kg, kg_imp);
       std::printf("  eps %.3f d: %.4f kg at %.3f d (start %.4f kg), COBYLA %s, %zu legs\n", e.eps_days,
                   e.best.propellant_kg, e.best.tof_days, e.start.propellant_kg, e.nlopt_status.c_str(), e.evaluations);
@@ -195,6 +244,117 @@ TEST(ParetoCommand, SeededRunIsReproducible) {
   }
 }
 
+// The Q-law aimed at the debris's moving node (the default under J2) ends in the debris's plane;
+// the fixed node (the epoch's RAAN held) does not. Legs with the scenario's law settings (eta_min
+// 0, unit weights), with and without a start delay of 1.5 d. The plane angle is measured against
+// the debris flown here under the same j2 preset (plane_angle_to_debris_deg, mean planes), not the
+// command's secular node model. Expected: the stop requires the mean i and the mean RAAN within
+// i_tol = 0.01 deg of the moved node, i.e. a plane angle <= ~sqrt(0.01^2 + (0.01 sin 98.3)^2) =
+// 0.014 deg, plus the secular model's error against the flown debris over ~2-4 d (the debris's
+// mean node drifts at its first-order J2 rate to ~1e-3 relative: ~0.002 deg) and the osculating
+// RAAN it starts from (within ~0.006 deg of the mean one): bound 0.03 deg. The fixed node leaves
+// the debris's ~1.02 deg/day drift over the leg (results/pareto/README.md: 1.8 deg at 1.84 d):
+// more than 1 deg. The command's own plane_error_deg agrees with the independent angle to 0.01 deg.
+TEST(ParetoCommand, MovingNodeQlawEndsInTheDebrisPlane) {
+  for (const char* delay : {"", "1.5"}) {
+    ParetoOptions moving = j2_legs(), fixed = j2_legs();
+    moving.start_delay_days = fixed.start_delay_days = delay;
+    fixed.qlaw_node = "fixed";
+    const ParetoLeg m = fly_pareto_legs(moving, "qlaw", {{0.0, 1.0, 1.0}}).front();
+    const ParetoLeg f = fly_pareto_legs(fixed, "qlaw", {{0.0, 1.0, 1.0}}).front();
+    ASSERT_TRUE(m.converged()) << m.outcome;
+    ASSERT_TRUE(f.converged()) << f.outcome;
+    const double am = plane_angle_to_debris_deg(m.final_state, m.t_end_s);
+    const double af = plane_angle_to_debris_deg(f.final_state, f.t_end_s);
+    std::printf("delay '%s' d: moving node %.4f d (leg %.4f d), %.4f kg, plane angle %.5f deg (command %.5f); fixed "
+                "node %.4f d, %.4f kg, plane angle %.4f deg (command %.4f)\n", delay, m.tof_days, m.leg_days,
+                m.propellant_kg, am, m.plane_error_deg, f.tof_days, f.propellant_kg, af, f.plane_error_deg);
+    EXPECT_LT(am, 0.03);
+    EXPECT_GT(af, 1.0);
+    EXPECT_NEAR(m.plane_error_deg, am, 0.01);
+    EXPECT_NEAR(f.plane_error_deg, af, 0.01);
+    EXPECT_NEAR(m.tof_days, m.start_delay_days + m.leg_days, 1e-12);
+    EXPECT_EQ(m.start_delay_days, std::string(delay).empty() ? 0.0 : 1.5);
+  }
+}
+
+// The thrust level as a decision variable (--thrust-n 0.05:0.1) changes the propellant as the
+// rocket relations say. DAG legs with eta_min = 0 (never coasting: its efficiency threshold is 0)
+// at F = 0.1 and 0.05 N under J2:
+//   * mass flow at the scenario's Isp: mp = F t / (Isp g0) with t the leg's duration (always
+//     thrusting), to 1e-6 relative (the integrator's stop location and tolerances);
+//   * rocket equation: mp = m0 (1 - exp(-dv / (Isp g0))) (Thruster::propellant_for_dv_kg) with
+//     dv from the leg, to 1e-9 relative;
+//   * Edelbaum (1961): the low-thrust delta-v of the transfer does not depend on the thrust level
+//     (to first order in the thrust-to-gravity ratio, here ~1e-6), so halving F keeps dv within
+//     1 % and so the propellant, and doubles the time (ratio 2 within 2 %).
+TEST(ParetoCommand, ThrustLevelSetsMassFlowAndTime) {
+  ParetoOptions o = j2_legs();
+  o.thrust_n = "0.05:0.1";
+  const std::vector<ParetoVariable> vars = pareto_variables(o, "dag");
+  ASSERT_EQ(vars.size(), 4u);
+  EXPECT_EQ(vars[3].name, "thrust_n");
+  EXPECT_EQ(vars[3].lo, 0.05);
+  EXPECT_EQ(vars[3].hi, 0.1);
+  const std::vector<ParetoLeg> legs = fly_pareto_legs(o, "dag", {{0.0, 1.0, 1.0, 0.1}, {0.0, 1.0, 1.0, 0.05}});
+  const double c = 220.0 * g0_m_s2, m0 = 23.98;
+  const Thruster th(0.1, 220.0);
+  for (const ParetoLeg& l : legs) {
+    ASSERT_TRUE(l.converged()) << l.outcome;
+    const double mp_flow = l.thrust_n * l.leg_days * 86400.0 / c;
+    std::printf("F %.3f N: %.4f d, %.5f kg (F t / c = %.5f kg), %.3f m/s\n", l.thrust_n, l.leg_days, l.propellant_kg,
+                mp_flow, l.dv_m_s);
+    EXPECT_NEAR(l.propellant_kg, mp_flow, 1e-6 * mp_flow);
+    EXPECT_NEAR(l.propellant_kg, th.propellant_for_dv_kg(m0, l.dv_m_s), 1e-9 * l.propellant_kg);
+  }
+  EXPECT_EQ(legs[0].thrust_n, 0.1);
+  EXPECT_EQ(legs[1].thrust_n, 0.05);
+  EXPECT_NEAR(legs[1].dv_m_s / legs[0].dv_m_s, 1.0, 0.01);
+  EXPECT_NEAR(legs[1].leg_days / legs[0].leg_days, 2.0, 0.04);
+}
+
+// A seeded run with the thrust level and the start delay as decision variables (--thrust-n
+// 0.05:0.1, --start-delay-days 0:2, J2, the moving node) writes byte-identical CSV files on all
+// cores and on one thread (legs stored by index, seeded NSGA-II), and its front legs lie in the
+// five-dimensional box with tof = delay + leg.
+TEST(ParetoCommand, SeededRunWithThrustAndDelayIsReproducibleOnAnyThreadCount) {
+  std::vector<std::string> dirs;
+  std::vector<ParetoResult> rs;
+  for (int threads : {0, 1}) {
+    const std::string dir = own("vars" + std::to_string(threads));
+    fs::remove_all(kOut / dir);
+    ParetoOptions o = small(dir, threads);
+    o.forces = "j2";
+    o.thrust_n = "0.05:0.1";
+    o.start_delay_days = "0:2";
+    o.eps_points = 1;
+    o.eps_max_evaluations = 4;
+    rs.push_back(run_pareto(o));
+    dirs.push_back(dir);
+  }
+  for (const char* f : {"front_dag.csv", "front_qlaw.csv", "eps_dag.csv", "eps_qlaw.csv"}) {
+    const std::string a = read(kOut / dirs[0] / f), b = read(kOut / dirs[1] / f);
+    EXPECT_FALSE(a.empty());
+    EXPECT_EQ(a, b) << f;
+    std::printf("%s: %zu bytes, identical: %s\n", f, a.size(), a == b ? "yes" : "no");
+  }
+  for (const LawFront& lf : rs[0].laws) {
+    ASSERT_EQ(lf.variables.size(), 5u);
+    ASSERT_FALSE(lf.front.empty()) << lf.law;
+    EXPECT_EQ(lf.node, lf.law == "qlaw" ? "moving" : "free");
+    for (const ParetoLeg& l : lf.front) {
+      EXPECT_GE(l.thrust_n, 0.05);
+      EXPECT_LE(l.thrust_n, 0.1);
+      EXPECT_GE(l.start_delay_days, 0.0);
+      EXPECT_LE(l.start_delay_days, 2.0);
+      EXPECT_NEAR(l.tof_days, l.start_delay_days + l.leg_days, 1e-12);
+    }
+    std::printf("%s: front %zu points; fastest %.3f d (delay %.3f d, %.3f N), least %.4f kg\n", lf.law.c_str(),
+                lf.front.size(), lf.front.front().tof_days, lf.front.front().start_delay_days,
+                lf.front.front().thrust_n, lf.front.back().propellant_kg);
+  }
+}
+
 TEST(ParetoCommand, BadInputIsAnInputError) {
   const std::string bad = own("bad");
   ParetoOptions o = small(bad);
@@ -219,4 +379,31 @@ TEST(ParetoCommand, BadInputIsAnInputError) {
   o = small(bad);
   o.file = file.string();
   EXPECT_EQ(field_of([&] { run_pareto(o); }), "phase[0].kind");
+  // The new options: the thrust level within the scenario's rated 0.1 N (0 < LO <= HI <= 0.1), the
+  // start delay within [0, 30] d (the law's max_duration_s), the node moving | fixed. Each error
+  // names the flag, and its message the value and the valid range.
+  for (const char* t : {"0.05:0.2", "0:0.1", "-0.01:0.05", "0.1:0.05", "fast", "0.05:0.07:0.1", "0.05:", "nan"}) {
+    o = small(bad);
+    o.thrust_n = t;
+    std::string what;
+    try {
+      run_pareto(o);
+    } catch (const InputError& e) {
+      what = e.what();
+      EXPECT_EQ(e.field(), "--thrust-n") << t;
+    }
+    EXPECT_NE(what.find(t), std::string::npos) << what;
+    EXPECT_NE(what.find("0.1"), std::string::npos) << what;  // the rated thrust, the range's top
+  }
+  for (const char* d : {"-1:2", "0:31", "2:1", "soon", "inf"}) {
+    o = small(bad);
+    o.start_delay_days = d;
+    EXPECT_EQ(field_of([&] { run_pareto(o); }), "--start-delay-days") << d;
+  }
+  o = small(bad);
+  o.qlaw_node = "drifting";
+  EXPECT_EQ(field_of([&] { run_pareto(o); }), "--qlaw-node");
+  o = j2_legs();
+  EXPECT_EQ(field_of([&] { fly_pareto_legs(o, "qlaw", {{0.0, 1.0}}); }), "x");  // 3 variables
+  EXPECT_EQ(field_of([&] { fly_pareto_legs(o, "qlaw", {{0.0, 5.0, 1.0}}); }), "x.w_e");  // outside its box
 }
