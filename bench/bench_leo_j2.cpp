@@ -1,6 +1,8 @@
 // Benchmarks of the foundation: right-hand-side cost and the `leo-j2` ensemble problem of
-// BENCHMARKS.md (1 orbit, 1024 orbits on one thread, scalar and 4-lane SIMD, each integrator), with
-// the final position error of orbit 0 against the reference state as a counter.
+// BENCHMARKS.md (1 orbit, 1024 orbits on one thread, scalar and 4-lane SIMD, 2 threads, SIMD packs
+// and the batch engine, each integrator: the Runge-Kutta engine's DOP853, DOPRI5, RK4 and the
+// Runge-Kutta-Nystrom engine's Dprkn12 and Dprkn8), with the steps and the final position error of
+// orbit 0 against the reference state as counters.
 #include <benchmark/benchmark.h>
 #include <tbb/global_control.h>
 #include <tbb/parallel_for.h>
@@ -8,6 +10,7 @@
 #include "bench/leo_j2_problem.hpp"
 #include "core/batch/batch_runner.hpp"
 #include "core/integrators/rk_engine.hpp"
+#include "core/integrators/rkn_engine.hpp"
 
 using namespace lotus;
 using namespace lotus::bench;
@@ -15,11 +18,17 @@ using namespace lotus::bench;
 namespace {
 
 // Tolerances: DOP853 at the peers' 1e-10, which puts orbit 0 below the 0.5 mm target; DOPRI5 at
-// 1e-12 (~15 mm: a 5th-order method needs ~17x the steps); RK4 at 2.5 s (~1 mm).
+// 1e-12 (~15 mm: a 5th-order method needs ~17x the steps); RK4 at 2.5 s (~1 mm). The
+// Runge-Kutta-Nystrom pairs at the loosest tolerance (of 1e-10, 2e-10, 3e-10, 5e-10, 1e-9) that
+// keeps orbit 0 below 0.5 mm: compared at equal error, not equal tolerance.
 template <class Tab>
 ode::Settings settings_for() {
   ode::Settings s;
-  if constexpr (std::is_same_v<Tab, ode::Dop853>) {
+  if constexpr (std::is_same_v<Tab, ode::Dprkn12>) {
+    s.rtol = s.atol = 2e-10;  // 107 steps, 0.30 mm (3e-10: 103 steps, 0.75 mm)
+  } else if constexpr (std::is_same_v<Tab, ode::Dprkn8>) {
+    s.rtol = s.atol = 5e-10;  // 532 steps, 0.33 mm (1e-9: 479 steps, 0.87 mm)
+  } else if constexpr (std::is_same_v<Tab, ode::Dop853>) {
     s.rtol = s.atol = 1e-10;  // 415 steps, 0.38 mm on orbit 0 (the peers: 1e-10, 416 steps, 0.20 mm)
   } else if constexpr (std::is_same_v<Tab, ode::Dopri5>) {
     s.rtol = s.atol = 1e-12;
@@ -31,7 +40,7 @@ ode::Settings settings_for() {
 
 template <class Tab, class T>
 void run_pack(OrbitSystem<T>& sys, const ode::Settings& s, int first, std::array<double, 7>* out, long* steps) {
-  ode::Engine<Tab, OrbitSystem<T>, T> eng(sys, s);
+  ode::engine_t<Tab, OrbitSystem<T>, T> eng(sys, s);  // ode::Engine, or RknEngine for an RKN pair
   for (int l = 0; l < width_v<T>; ++l) eng.load_lane(l, 0.0, leo_j2_state(first + l), 86400.0);
   eng.prime();
   eng.run();
@@ -117,6 +126,8 @@ void BM_leo_j2_one_orbit(benchmark::State& st) {
   st.counters["steps_orbit0"] = static_cast<double>(steps[0]);
 }
 BENCHMARK_TEMPLATE(BM_leo_j2_one_orbit, ode::Dop853)->Unit(benchmark::kMicrosecond);
+BENCHMARK_TEMPLATE(BM_leo_j2_one_orbit, ode::Dprkn12)->Unit(benchmark::kMicrosecond);
+BENCHMARK_TEMPLATE(BM_leo_j2_one_orbit, ode::Dprkn8)->Unit(benchmark::kMicrosecond);
 BENCHMARK_TEMPLATE(BM_leo_j2_one_orbit, ode::Dopri5)->Unit(benchmark::kMicrosecond);
 BENCHMARK_TEMPLATE(BM_leo_j2_one_orbit, ode::Rk4)->Unit(benchmark::kMicrosecond);
 
@@ -144,21 +155,25 @@ void BM_leo_j2_1024(benchmark::State& st) {
 }
 BENCHMARK_TEMPLATE(BM_leo_j2_1024, ode::Dop853, double)->Arg(1)->Unit(benchmark::kMillisecond)->UseRealTime();
 BENCHMARK_TEMPLATE(BM_leo_j2_1024, ode::Dop853, dvec)->Arg(1)->Arg(2)->Unit(benchmark::kMillisecond)->UseRealTime();
+BENCHMARK_TEMPLATE(BM_leo_j2_1024, ode::Dprkn12, double)->Arg(1)->Unit(benchmark::kMillisecond)->UseRealTime();
+BENCHMARK_TEMPLATE(BM_leo_j2_1024, ode::Dprkn12, dvec)->Arg(1)->Arg(2)->Unit(benchmark::kMillisecond)->UseRealTime();
+BENCHMARK_TEMPLATE(BM_leo_j2_1024, ode::Dprkn8, dvec)->Arg(1)->Arg(2)->Unit(benchmark::kMillisecond)->UseRealTime();
 BENCHMARK_TEMPLATE(BM_leo_j2_1024, ode::Dopri5, double)->Arg(1)->Unit(benchmark::kMillisecond)->UseRealTime();
 BENCHMARK_TEMPLATE(BM_leo_j2_1024, ode::Dopri5, dvec)->Arg(1)->Unit(benchmark::kMillisecond)->UseRealTime();
 BENCHMARK_TEMPLATE(BM_leo_j2_1024, ode::Rk4, double)->Arg(1)->Unit(benchmark::kMillisecond)->UseRealTime();
 BENCHMARK_TEMPLATE(BM_leo_j2_1024, ode::Rk4, dvec)->Arg(1)->Unit(benchmark::kMillisecond)->UseRealTime();
 
 /// The same 1024 orbits through the batch engine (lanes refilled from a queue, oneTBB threads).
+template <class Tab>
 void BM_leo_j2_1024_batch_engine(benchmark::State& st) {
   const int threads = static_cast<int>(st.range(0));
   OrbitSystem<dvec> proto;
   proto.forces = leo_j2_forces();
-  const ode::Settings s = settings_for<ode::Dop853>();
+  const ode::Settings s = settings_for<Tab>();
   std::vector<batch::CaseResult<7>> out;
   batch::BatchStats stats;
   for (auto _ : st) {
-    stats = batch::run<ode::Dop853>(
+    stats = batch::run<Tab>(
         1024, proto, [](OrbitSystem<dvec>&, int, std::size_t k) { return batch::CaseStart<7>{0.0, leo_j2_state(int(k)), 86400.0}; },
         s, out, {threads, 0});
     benchmark::DoNotOptimize(out.data());
@@ -168,6 +183,7 @@ void BM_leo_j2_1024_batch_engine(benchmark::State& st) {
   st.counters["threads"] = threads;
   st.counters["idle_lane_fraction"] = stats.idle_fraction();
 }
-BENCHMARK(BM_leo_j2_1024_batch_engine)->Arg(1)->Arg(2)->Unit(benchmark::kMillisecond)->UseRealTime();
+BENCHMARK_TEMPLATE(BM_leo_j2_1024_batch_engine, ode::Dop853)->Arg(1)->Arg(2)->Unit(benchmark::kMillisecond)->UseRealTime();
+BENCHMARK_TEMPLATE(BM_leo_j2_1024_batch_engine, ode::Dprkn12)->Arg(1)->Arg(2)->Unit(benchmark::kMillisecond)->UseRealTime();
 
 }  // namespace

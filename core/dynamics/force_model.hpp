@@ -82,7 +82,13 @@ struct ForceModel {
   bool point_mass_only() const {
     bool zonal = false;
     for (int n = 2; n <= gravity.n_max; ++n) zonal = zonal || gravity.model.j[static_cast<std::size_t>(n)] != 0.0;
-    return !field && !zonal && atmosphere == AtmosphereModel::none && !sun_gravity && !moon_gravity && !srp;
+    return zonal_only() && !zonal;
+  }
+  /// True when accel_forces reduces to the zonal field alone (accel_zonal's value, bit for bit):
+  /// no full field, drag, third body or SRP. Lists every force accel_forces adds: keep the two in
+  /// step.
+  bool zonal_only() const {
+    return !field && atmosphere == AtmosphereModel::none && !sun_gravity && !moon_gravity && !srp && !needs_sun();
   }
 
   bool needs_sun() const {
