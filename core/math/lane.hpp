@@ -40,22 +40,24 @@ inline constexpr bool is_scalar_v = (width_v<T> == 1);
 
 // ---- masks --------------------------------------------------------------------------------
 inline double select(bool m, double a, double b) { return m ? a : b; }
+// (always_inline: GCC 12 otherwise keeps these one-instruction wrappers as calls in large
+// functions - callgrind showed select, min and max as ~6 % of a held-control transfer.)
 template <class Abi>
-inline stdx::simd<double, Abi> select(const stdx::simd_mask<double, Abi>& m,
-                                      const stdx::simd<double, Abi>& a,
-                                      const stdx::simd<double, Abi>& b) {
+[[gnu::always_inline]] inline stdx::simd<double, Abi> select(const stdx::simd_mask<double, Abi>& m,
+                                                             const stdx::simd<double, Abi>& a,
+                                                             const stdx::simd<double, Abi>& b) {
   stdx::simd<double, Abi> r = b;
   stdx::where(m, r) = a;
   return r;
 }
 template <class Abi>
-inline stdx::simd<double, Abi> select(const stdx::simd_mask<double, Abi>& m, double a,
+[[gnu::always_inline]] inline stdx::simd<double, Abi> select(const stdx::simd_mask<double, Abi>& m, double a,
                                       const stdx::simd<double, Abi>& b) {
   return select(m, stdx::simd<double, Abi>(a), b);
 }
 template <class Abi>
-inline stdx::simd<double, Abi> select(const stdx::simd_mask<double, Abi>& m,
-                                      const stdx::simd<double, Abi>& a, double b) {
+[[gnu::always_inline]] inline stdx::simd<double, Abi> select(const stdx::simd_mask<double, Abi>& m,
+                                                             const stdx::simd<double, Abi>& a, double b) {
   return select(m, a, stdx::simd<double, Abi>(b));
 }
 
@@ -156,12 +158,12 @@ inline stdx::simd<double, Abi> hypot(const stdx::simd<double, Abi>& x, const std
 inline double min(double a, double b) { return a < b ? a : b; }
 inline double max(double a, double b) { return a > b ? a : b; }
 template <class Abi>
-inline stdx::simd<double, Abi> min(const stdx::simd<double, Abi>& a,
+[[gnu::always_inline]] inline stdx::simd<double, Abi> min(const stdx::simd<double, Abi>& a,
                                    const stdx::simd<double, Abi>& b) {
   return stdx::min(a, b);
 }
 template <class Abi>
-inline stdx::simd<double, Abi> max(const stdx::simd<double, Abi>& a,
+[[gnu::always_inline]] inline stdx::simd<double, Abi> max(const stdx::simd<double, Abi>& a,
                                    const stdx::simd<double, Abi>& b) {
   return stdx::max(a, b);
 }
