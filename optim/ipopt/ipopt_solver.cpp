@@ -250,12 +250,114 @@ void set_option(Ipopt::OptionsList& o, const std::string& name, double value) {
                      "must be an Ipopt numeric option within its valid range");
 }
 
-}  // namespace
+// A SparseNlp as an Ipopt TNLP; callbacks guarded as ProblemTnlp's.
+class SparseTnlp : public Ipopt::TNLP {
+ public:
+  using Index = Ipopt::Index;
+  using Number = Ipopt::Number;
 
-IpoptResult ipopt_solve(const Problem& problem, const IpoptOptions& options) {
-  if (problem.n_objectives() != 1)
-    throw InputError(kWhere, "n_objectives", std::to_string(problem.n_objectives()),
-                     "Ipopt minimises exactly one objective");
+  SparseTnlp(const SparseNlp& p, std::vector<double> x0) : p_(p), x0_(std::move(x0)), x_final_(x0_) {}
+
+  bool get_nlp_info(Index& n, Index& m, Index& nnz_jac_g, Index& nnz_h_lag,
+                    IndexStyleEnum& index_style) override {
+    n = static_cast<Index>(p_.x_lower.size());
+    m = static_cast<Index>(p_.g_lower.size());
+    nnz_jac_g = static_cast<Index>(p_.jac_rows.size());
+    nnz_h_lag = static_cast<Index>(p_.hess_rows.size());
+    index_style = C_STYLE;
+    return true;
+  }
+  bool get_bounds_info(Index n, Number* x_l, Number* x_u, Index m, Number* g_l, Number* g_u) override {
+    for (Index i = 0; i < n; ++i) {
+      x_l[i] = std::max(p_.x_lower[i], -kIpoptInf);
+      x_u[i] = std::min(p_.x_upper[i], kIpoptInf);
+    }
+    for (Index k = 0; k < m; ++k) {
+      g_l[k] = std::max(p_.g_lower[k], -kIpoptInf);
+      g_u[k] = std::min(p_.g_upper[k], kIpoptInf);
+    }
+    return true;
+  }
+  bool get_starting_point(Index n, bool init_x, Number* x, bool init_z, Number*, Number*, Index,
+                          bool init_lambda, Number*) override {
+    if (!init_x || init_z || init_lambda) return false;
+    std::copy(x0_.begin(), x0_.begin() + n, x);
+    return true;
+  }
+  bool eval_f(Index, const Number* x, bool, Number& f) override {
+    return guarded([&] {
+      ++evaluations_;
+      return p_.objective(x, f) && std::isfinite(f);
+    });
+  }
+  bool eval_grad_f(Index n, const Number* x, bool, Number* grad) override {
+    return guarded([&] { return p_.gradient(x, grad) && all_finite(grad, n); });
+  }
+  bool eval_g(Index, const Number* x, bool, Index m, Number* g) override {
+    if (m == 0) return true;
+    return guarded([&] { return p_.constraints(x, g) && all_finite(g, m); });
+  }
+  bool eval_jac_g(Index, const Number* x, bool, Index, Index nele, Index* iRow, Index* jCol,
+                  Number* values) override {
+    if (values == nullptr) {
+      std::copy(p_.jac_rows.begin(), p_.jac_rows.end(), iRow);
+      std::copy(p_.jac_cols.begin(), p_.jac_cols.end(), jCol);
+      return true;
+    }
+    return guarded([&] {
+      ++jacobians_;
+      return p_.jacobian(x, values) && all_finite(values, nele);
+    });
+  }
+  bool eval_h(Index, const Number* x, bool, Number sigma, Index, const Number* lambda, bool,
+              Index nele, Index* iRow, Index* jCol, Number* values) override {
+    if (values == nullptr) {
+      std::copy(p_.hess_rows.begin(), p_.hess_rows.end(), iRow);
+      std::copy(p_.hess_cols.begin(), p_.hess_cols.end(), jCol);
+      return true;
+    }
+    return guarded([&] { return p_.hessian(x, sigma, lambda, values) && all_finite(values, nele); });
+  }
+  void finalize_solution(Ipopt::SolverReturn, Index n, const Number* x, const Number*, const Number*,
+                         Index, const Number*, const Number*, Number, const Ipopt::IpoptData*,
+                         Ipopt::IpoptCalculatedQuantities*) override {
+    if (x) x_final_.assign(x, x + n);
+  }
+  bool intermediate_callback(Ipopt::AlgorithmMode, Index, Number, Number, Number, Number, Number,
+                             Number, Number, Number, Index, const Ipopt::IpoptData*,
+                             Ipopt::IpoptCalculatedQuantities*) override {
+    return !error_;
+  }
+
+  const std::vector<double>& x_final() const { return x_final_; }
+  std::size_t evaluations() const { return evaluations_; }
+  std::size_t jacobians() const { return jacobians_; }
+  const std::exception_ptr& error() const { return error_; }
+
+ private:
+  static bool all_finite(const Number* v, Index k) {
+    for (Index i = 0; i < k; ++i)
+      if (!std::isfinite(v[i])) return false;
+    return true;
+  }
+  template <class Body>
+  bool guarded(Body&& body) {
+    if (error_) return false;
+    try {
+      return body();
+    } catch (...) {
+      error_ = std::current_exception();
+      return false;
+    }
+  }
+
+  const SparseNlp& p_;
+  std::vector<double> x0_, x_final_;
+  std::size_t evaluations_ = 0, jacobians_ = 0;
+  std::exception_ptr error_;
+};
+
+void validate_common(const IpoptOptions& options) {
   require_positive(kWhere, "tol", options.tol);
   require_positive(kWhere, "max_cpu_time_s", options.max_cpu_time_s);
   require_positive(kWhere, "constr_viol_tol", options.constr_viol_tol);
@@ -264,6 +366,15 @@ IpoptResult ipopt_solve(const Problem& problem, const IpoptOptions& options) {
   if (options.print_level < 0 || options.print_level > 12)
     throw InputError(kWhere, "print_level", std::to_string(options.print_level),
                      "must be in 0 ... 12");
+}
+
+}  // namespace
+
+IpoptResult ipopt_solve(const Problem& problem, const IpoptOptions& options) {
+  if (problem.n_objectives() != 1)
+    throw InputError(kWhere, "n_objectives", std::to_string(problem.n_objectives()),
+                     "Ipopt minimises exactly one objective");
+  validate_common(options);
   std::vector<double> x0 = starting_point(problem, options.x0);
 
   IpoptResult r;
@@ -328,6 +439,105 @@ IpoptResult ipopt_solve(const Problem& problem, const IpoptOptions& options) {
     }
   }
   if (error) std::rethrow_exception(error);  // outside the lock
+  return r;
+}
+
+}  // namespace lotus::optim
+
+namespace lotus::optim {
+
+IpoptResult ipopt_solve_sparse(const SparseNlp& nlp, const IpoptOptions& options) {
+  constexpr const char* where = "ipopt_solve_sparse";
+  validate_common(options);
+  const std::size_t n = nlp.x_lower.size(), m = nlp.g_lower.size();
+  if (n == 0 || nlp.x_upper.size() != n)
+    throw InputError(where, "x_lower/x_upper", std::to_string(n) + "/" + std::to_string(nlp.x_upper.size()),
+                     "two bound vectors of the same, non-zero size");
+  if (nlp.g_upper.size() != m)
+    throw InputError(where, "g_upper", "size " + std::to_string(nlp.g_upper.size()),
+                     "the size of g_lower, " + std::to_string(m));
+  if (nlp.jac_rows.size() != nlp.jac_cols.size() || nlp.hess_rows.size() != nlp.hess_cols.size())
+    throw InputError(where, "jac/hess structure", "rows and columns of different sizes", "equal sizes");
+  for (std::size_t e = 0; e < nlp.jac_rows.size(); ++e)
+    if (nlp.jac_rows[e] < 0 || static_cast<std::size_t>(nlp.jac_rows[e]) >= m || nlp.jac_cols[e] < 0 ||
+        static_cast<std::size_t>(nlp.jac_cols[e]) >= n)
+      throw InputError(where, "jac_rows/jac_cols[" + std::to_string(e) + "]",
+                       std::to_string(nlp.jac_rows[e]) + "," + std::to_string(nlp.jac_cols[e]),
+                       "a row < m and a column < n");
+  for (std::size_t e = 0; e < nlp.hess_rows.size(); ++e)
+    if (nlp.hess_cols[e] < 0 || nlp.hess_rows[e] < nlp.hess_cols[e] ||
+        static_cast<std::size_t>(nlp.hess_rows[e]) >= n)
+      throw InputError(where, "hess_rows/hess_cols[" + std::to_string(e) + "]",
+                       std::to_string(nlp.hess_rows[e]) + "," + std::to_string(nlp.hess_cols[e]),
+                       "the lower triangle (col <= row < n)");
+  const bool exact_hessian = !nlp.hess_rows.empty();
+  if (!nlp.objective || !nlp.gradient || (m > 0 && (!nlp.constraints || !nlp.jacobian)) ||
+      (exact_hessian && !nlp.hessian))
+    throw InputError(where, "callbacks", "missing", "objective, gradient, constraints, jacobian (and hessian "
+                     "when a Hessian structure is given)");
+  if (options.x0.size() != n)
+    throw InputError(where, "x0", "size " + std::to_string(options.x0.size()),
+                     "the problem's dimension " + std::to_string(n));
+  for (std::size_t i = 0; i < n; ++i)
+    require_in_range(where, "x0[" + std::to_string(i) + "]", options.x0[i], nlp.x_lower[i], nlp.x_upper[i],
+                     "must be finite and within [" + to_text(nlp.x_lower[i]) + ", " + to_text(nlp.x_upper[i]) + "]");
+
+  IpoptResult r;
+  std::exception_ptr error;
+  {
+    std::lock_guard<std::mutex> lock(ipopt_mutex());
+    Ipopt::SmartPtr<Ipopt::IpoptApplication> app =
+        new Ipopt::IpoptApplication(/*create_console_out=*/options.print_level > 0);
+    Ipopt::OptionsList& o = *app->Options();
+    set_option(o, "print_level", options.print_level);
+    set_option(o, "sb", std::string(options.print_level == 0 ? "yes" : "no"));
+    set_option(o, "hessian_approximation", std::string(exact_hessian ? "exact" : "limited-memory"));
+    set_option(o, "tol", options.tol);
+    set_option(o, "max_iter", options.max_iter);
+    set_option(o, "max_cpu_time", options.max_cpu_time_s);
+    set_option(o, "constr_viol_tol", options.constr_viol_tol);
+    for (const auto& [k, v] : options.string_options) set_option(o, k, v);
+    for (const auto& [k, v] : options.integer_options) set_option(o, k, v);
+    for (const auto& [k, v] : options.numeric_options) set_option(o, k, v);
+    std::istringstream no_options_file;
+    if (app->Initialize(no_options_file) != Ipopt::Solve_Succeeded)
+      throw InputError(where, "options", "rejected", "Ipopt rejected the options at initialisation");
+
+    Ipopt::SmartPtr<SparseTnlp> tnlp = new SparseTnlp(nlp, options.x0);
+    const Ipopt::ApplicationReturnStatus s = app->OptimizeTNLP(Ipopt::SmartPtr<Ipopt::TNLP>(tnlp));
+    r.status = from_ipopt(s);
+    r.code = static_cast<int>(s);
+    r.message = std::string(to_string(r.status));
+    if (Ipopt::IsValid(app->Statistics()))
+      r.iterations = static_cast<std::size_t>(app->Statistics()->IterationCount());
+    if (!tnlp->error()) {
+      r.x = tnlp->x_final();
+      r.fitness.assign(1 + m, 0.0);
+      bool ok = false;
+      try {
+        ok = nlp.objective(r.x.data(), r.fitness[0]) && (m == 0 || nlp.constraints(r.x.data(), r.fitness.data() + 1));
+      } catch (...) {
+        error = std::current_exception();
+      }
+      for (double v : r.fitness) ok = ok && std::isfinite(v);
+      if (!ok) {
+        r.status = IpoptStatus::evaluation_failed;
+        r.message = "the evaluation at the returned point failed (Ipopt returned " + r.message + ")";
+        std::fill(r.fitness.begin(), r.fitness.end(), std::numeric_limits<double>::infinity());
+        r.max_violation = std::numeric_limits<double>::infinity();
+      } else {
+        for (std::size_t k = 0; k < m; ++k)
+          r.max_violation = std::max({r.max_violation, nlp.g_lower[k] - r.fitness[1 + k],
+                                      r.fitness[1 + k] - nlp.g_upper[k]});
+      }
+      r.feasible = r.max_violation <= options.constr_viol_tol;
+      r.evaluations = tnlp->evaluations();
+      r.gradient_evaluations = tnlp->jacobians();
+    } else {
+      error = tnlp->error();
+    }
+  }
+  if (error) std::rethrow_exception(error);
   return r;
 }
 

@@ -25,6 +25,7 @@
 // has returned (and the mutex is released). Configuration mistakes (x0 outside the box, an unknown
 // or out-of-range Ipopt option, more than one objective) throw lotus::InputError.
 #include <cstddef>
+#include <functional>
 #include <map>
 #include <string>
 #include <string_view>
@@ -99,5 +100,30 @@ struct IpoptResult {
 /// Minimises the (single) objective of `problem` subject to its constraints and bounds.
 /// Serialised process-wide (see THREAD SAFETY above).
 IpoptResult ipopt_solve(const Problem& problem, const IpoptOptions& options = {});
+
+/// A large sparse nonlinear program given directly in Ipopt's terms (e.g. a direct
+/// transcription, optim/collocation/): min f(x) s.t. g_lower <= g(x) <= g_upper,
+/// x_lower <= x <= x_upper (+-inf: no bound; equal bounds: an equality or a fixed variable).
+/// Sparse Jacobian (triplets, C indices, fixed structure) and optionally the Hessian of the
+/// Lagrangian sigma f + lambda . g (lower triangle, row >= col); without it Ipopt uses its
+/// limited-memory quasi-Newton approximation. A callback returns false (or a non-finite value)
+/// for a failed evaluation: Ipopt shortens its step. Solved under the same process-wide mutex as
+/// ipopt_solve. IpoptResult::fitness is [f, g...] at the returned point, max_violation the largest
+/// bound excess of g (feasible: <= constr_viol_tol); options.fd is unused.
+struct SparseNlp {
+  std::vector<double> x_lower{}, x_upper{};  ///< size n
+  std::vector<double> g_lower{}, g_upper{};  ///< size m
+  std::vector<int> jac_rows{}, jac_cols{};   ///< structure of dg/dx
+  std::vector<int> hess_rows{}, hess_cols{};  ///< lower triangle; empty: limited-memory
+  std::function<bool(const double* x, double& f)> objective{};
+  std::function<bool(const double* x, double* grad)> gradient{};
+  std::function<bool(const double* x, double* g)> constraints{};
+  std::function<bool(const double* x, double* values)> jacobian{};
+  /// values of sigma * d2f/dx2 + sum lambda_j d2g_j/dx2 on the Hessian structure.
+  std::function<bool(const double* x, double sigma, const double* lambda, double* values)> hessian{};
+};
+
+/// Solves a SparseNlp from options.x0 (required, within the bounds). Serialised process-wide.
+IpoptResult ipopt_solve_sparse(const SparseNlp& nlp, const IpoptOptions& options);
 
 }  // namespace lotus::optim

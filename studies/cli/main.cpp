@@ -2,12 +2,17 @@
 // configuration errors print one line naming the field, the value and what is valid, and exit 2.
 #include <CLI/CLI.hpp>
 
+#include <algorithm>
 #include <iostream>
+#include <string>
 
 #include "core/errors/input_error.hpp"
 #include "core/version/version.hpp"
 #include "studies/fidelity/fidelity_command.hpp"
+#include "studies/gto_geo/gto_geo_front.hpp"
+#include "studies/optimal_control/ocp_command.hpp"
 #include "studies/optimize/optimize_command.hpp"
+#include "studies/pareto/pareto_cli.hpp"
 #include "studies/pareto/pareto_command.hpp"
 #include "studies/propagate/propagate_command.hpp"
 #include "studies/run/run_command.hpp"
@@ -105,6 +110,39 @@ int main(int argc, char** argv) {
   pa->add_option("--threads", par.threads, "Threads (0 = all cores)")->capture_default_str();
   pa->add_flag("--json", par.json, "Print the JSON summary on stdout (progress goes to stderr)");
   pa->add_flag("--quiet", par.quiet, "No progress lines");
+  lotus::studies::add_pareto_options(pa, par);
+
+  lotus::studies::GtoGeoFrontOptions gg;
+  auto* ggc = app.add_subcommand("gto-geo-front", "Pareto fronts of propellant against time of flight of BENCHMARKS.md's "
+                                                  "gto-geo-qlaw problem for the Q-law and the DAG (NSGA-II over each law's "
+                                                  "weights and coasting thresholds, held-control scheme); writes "
+                                                  "front_qlaw.csv, front_dag.csv, summary.json");
+  ggc->add_option("--population", gg.population, "NSGA-II population (even, >= 4)")->capture_default_str();
+  ggc->add_option("--generations", gg.generations, "NSGA-II generations after the initial population")->capture_default_str();
+  ggc->add_option("--seed", gg.seed, "NSGA-II seed")->capture_default_str();
+  ggc->add_option("--step-deg", gg.step_deg, "Held-control segment [deg of true longitude]")->capture_default_str();
+  ggc->add_option("--threads", gg.threads, "Threads (0 = all cores)")->capture_default_str();
+  ggc->add_option("--out", gg.out_dir, "Results folder")->capture_default_str();
+  bool gg_no_check = false;
+  ggc->add_flag("--no-adaptive-check", gg_no_check, "Skip re-flying the front points with the adaptive scheme");
+  ggc->add_flag("--json", gg.json, "Print the JSON summary on stdout (progress goes to stderr)");
+  ggc->add_flag("--quiet", gg.quiet, "No progress lines");
+
+  lotus::studies::OcpCommandOptions ocp;
+  std::string ocp_tofs;
+  auto* oc = app.add_subcommand("ocp", "The optimal-control reference of the scenario's transfer leg: minimum propellant for "
+                                       "each time of flight by Hermite-Simpson collocation in modified equinoctial elements "
+                                       "and Ipopt; writes front_optimal_control.csv and ocp_summary.json");
+  oc->add_option("file", ocp.file, "Scenario file, e.g. studies/scenarios/debris_chase.toml (its first phase must be the transfer)")
+      ->required();
+  oc->add_option("--tof-days", ocp_tofs, "Times of flight [d], comma-separated (default 1.7,2,2.5,3,3.5,4,4.5)");
+  oc->add_option("--nodes-per-rev", ocp.nodes_per_rev, "Hermite-Simpson segments per revolution")->capture_default_str();
+  oc->add_option("--forces", ocp.forces, "j2 (point mass + J2, mean-element terminal constraints) | two-body")->capture_default_str();
+  oc->add_option("--raan", ocp.raan, "free (as the DAG) | moving (the debris's J2-drifting node at arrival)")->capture_default_str();
+  oc->add_option("--max-iter", ocp.max_iter, "Ipopt iterations per time of flight")->capture_default_str();
+  oc->add_option("--out", ocp.out_dir, "Results folder")->capture_default_str();
+  oc->add_flag("--json", ocp.json, "Print the JSON summary on stdout (progress goes to stderr)");
+  oc->add_flag("--quiet", ocp.quiet, "No progress lines");
 
   CLI11_PARSE(app, argc, argv);
   try {
@@ -119,6 +157,33 @@ int main(int argc, char** argv) {
     }
     if (f->parsed()) lotus::studies::run_fidelity(fid, std::cout);
     if (o->parsed()) return lotus::studies::run_optimize(optz, std::cout);
+    if (oc->parsed()) {
+      if (!ocp_tofs.empty()) {
+        ocp.tof_days.clear();
+        std::size_t pos = 0;
+        while (pos <= ocp_tofs.size()) {
+          const std::size_t end = std::min(ocp_tofs.find(',', pos), ocp_tofs.size());
+          const std::string item = ocp_tofs.substr(pos, end - pos);
+          std::size_t used = 0;
+          double v = 0.0;
+          try {
+            v = std::stod(item, &used);
+          } catch (const std::exception&) {
+            used = 0;
+          }
+          if (item.empty() || used != item.size())
+            throw lotus::InputError("lotus ocp", "--tof-days", ocp_tofs,
+                                    "a comma-separated list of numbers of days, e.g. 1.7,2,3 ('" + item + "' is not one)");
+          ocp.tof_days.push_back(v);
+          pos = end + 1;
+        }
+      }
+      return lotus::studies::ocp_command(ocp, std::cout, std::cerr);
+    }
+    if (ggc->parsed()) {
+      gg.adaptive_check = !gg_no_check;
+      return lotus::studies::run_gto_geo_front(gg, std::cout, std::cerr);
+    }
     if (pa->parsed()) {
       if (!par_forces.empty()) par.forces = par_forces;
       if (!par_ref.empty()) par.hv_reference = {par_ref[0], par_ref[1]};
