@@ -98,6 +98,11 @@ void run_gto_geo(benchmark::State& st, const Law& law, const ode::Settings& s) {
   st.counters["converged_per_s"] = benchmark::Counter(double(converged), benchmark::Counter::kIsIterationInvariantRate);
   st.counters["idle_lane_fraction"] = stats.idle_fraction();
   st.counters["threads"] = threads;
+  // memory of one lane: its share of an engine (state, stages, events, dense output) and of the
+  // system (law, forces, per-lane parameters) that each engine owns
+  st.counters["bytes_per_lane"] =
+      double(sizeof(ode::engine_t<Scheme, GuidedSystem<dvec, Law, F>, dvec>) + sizeof(GuidedSystem<dvec, Law, F>)) /
+      double(width_v<dvec>);
   // case 0 has the nominal thrust x (1 + 0.1 * 0.236): not the reference case; see tests for that
 }
 
@@ -219,11 +224,26 @@ DagParams dag_canonical_params() {
   p.i_rad = dag_target(0.0, 1e-3);
   return p;
 }
-/// The gto-geo transfer with the DAG law (targets a = 1, e = 0, i = 0, tolerances 1e-3; its
-/// default efficiency coasting) on the held-control scheme; args as BM_gto_geo_qlaw_held.
+/// The gto-geo transfer with the DAG law (targets a = 1, e = 0, i = 0, tolerances 1e-3; unit
+/// weights, no coasting) on the held-control scheme; args as BM_gto_geo_qlaw_held.
 void BM_gto_geo_dag_held(benchmark::State& st) {
   run_gto_geo<Dag, Formulation::mee, ode::HeldLongitude<ode::Rk4>>(st, Dag(dag_canonical_params()), held_settings(st));
 }
+/// The same with the DAG settings of the fastest point of the gto-geo front
+/// (results/pareto/gto_geo: weights a, e, i = 2.18569, 2.28274, 2.17093, eta_min 0.21567).
+DagParams dag_front_params() {
+  DagParams p = dag_canonical_params();
+  p.a_km = dag_target(1.0, 1e-3, 2.18569, 0.21567);
+  p.e = dag_target(0.0, 1e-3, 2.28274, 0.21567);
+  p.i_rad = dag_target(0.0, 1e-3, 2.17093, 0.21567);
+  return p;
+}
+void BM_gto_geo_dag_front_held(benchmark::State& st) {
+  run_gto_geo<Dag, Formulation::mee, ode::HeldLongitude<ode::Rk4>>(st, Dag(dag_front_params()), held_settings(st));
+}
+BENCHMARK(BM_gto_geo_dag_front_held)
+    ->Args({64, 1, 25, 1, 1})->Args({64, 2, 25, 1, 1})->Args({1024, 2, 25, 1, 1})
+    ->Unit(benchmark::kMillisecond)->UseRealTime()->Iterations(1);
 BENCHMARK(BM_gto_geo_dag_held)
     ->Args({64, 1, 50, 1, 1})->Args({64, 1, 25, 1, 1})->Args({64, 2, 25, 1, 1})->Args({64, 1, 10, 1, 1})
     ->Unit(benchmark::kMillisecond)->UseRealTime()->Iterations(1);
