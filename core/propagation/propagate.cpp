@@ -3,6 +3,7 @@
 #include <string>
 
 #include "core/errors/input_error.hpp"
+#include "core/integrators/rkn_engine.hpp"
 
 namespace lotus {
 
@@ -10,7 +11,8 @@ Method parse_method(std::string_view name, std::string_view where) {
   if (name == "rk4") return Method::rk4;
   if (name == "dopri5") return Method::dopri5;
   if (name == "dop853") return Method::dop853;
-  throw InputError(std::string(where), "method", std::string(name), "must be one of rk4, dopri5, dop853");
+  if (name == "dprkn12") return Method::dprkn12;
+  throw InputError(std::string(where), "method", std::string(name), "must be one of rk4, dopri5, dop853, dprkn12");
 }
 
 std::string_view to_string(Method m) {
@@ -18,6 +20,7 @@ std::string_view to_string(Method m) {
     case Method::rk4: return "rk4";
     case Method::dopri5: return "dopri5";
     case Method::dop853: return "dop853";
+    case Method::dprkn12: return "dprkn12";
   }
   return "unknown";
 }
@@ -27,7 +30,7 @@ template <class Tab>
 PropagationResult run(const OrbitSystem<double>& sys_in, const std::array<double, 7>& y0, double t0,
                       double t1, const ode::Settings& s) {
   OrbitSystem<double> sys = sys_in;
-  ode::Engine<Tab, OrbitSystem<double>, double> eng(sys, s);
+  ode::engine_t<Tab, OrbitSystem<double>, double> eng(sys, s);
   eng.start(t0, y0, t1);
   eng.run();
   PropagationResult r;
@@ -52,6 +55,7 @@ PropagationResult propagate(const OrbitSystem<double>& sys, const std::array<dou
     case Method::rk4: return run<ode::Rk4>(sys, y0, t0_s, t1_s, settings);
     case Method::dopri5: return run<ode::Dopri5>(sys, y0, t0_s, t1_s, settings);
     case Method::dop853: return run<ode::Dop853>(sys, y0, t0_s, t1_s, settings);
+    case Method::dprkn12: return run<ode::Dprkn12>(sys, y0, t0_s, t1_s, settings);
   }
   return {};
 }

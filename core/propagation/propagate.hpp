@@ -9,9 +9,12 @@
 
 namespace lotus {
 
-enum class Method { rk4, dopri5, dop853 };
+/// dprkn12: the Runge-Kutta-Nystrom 12(10) pair (core/integrators/rkn_engine.hpp), for force
+/// models that do not depend on the velocity (no drag, no thrust: an InputError otherwise); at
+/// equal error it takes ~4x fewer steps than dop853 on LEO orbits (results/bench/README.md).
+enum class Method { rk4, dopri5, dop853, dprkn12 };
 
-/// "rk4", "dopri5" or "dop853"; anything else is an InputError naming the field `where`.
+/// "rk4", "dopri5", "dop853" or "dprkn12"; anything else is an InputError naming the field `where`.
 Method parse_method(std::string_view name, std::string_view where = "integrator");
 std::string_view to_string(Method m);
 

@@ -42,7 +42,7 @@ int main(int argc, char** argv) {
   p->add_flag("--sun", prop.sun, "Sun as a third body");
   p->add_flag("--moon", prop.moon, "Moon as a third body");
   p->add_flag("--srp", prop.srp, "Solar radiation pressure with the conical shadow");
-  p->add_option("--integrator", prop.integrator, "dop853 | dopri5 | rk4")->capture_default_str();
+  p->add_option("--integrator", prop.integrator, "dop853 | dopri5 | rk4 | dprkn12 (velocity-free forces only)")->capture_default_str();
   p->add_option("--rtol", prop.rtol, "Relative tolerance (adaptive integrators)")->capture_default_str();
   p->add_option("--atol", prop.atol, "Absolute tolerance [km, km/s, kg]")->capture_default_str();
   p->add_option("--step-s", prop.step_s, "Fixed step of rk4 [s]")->capture_default_str();

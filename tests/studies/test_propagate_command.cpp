@@ -31,6 +31,37 @@ TEST(PropagateCommand, TwoBodyJsonMatchesClosedForm) {
   EXPECT_GT(j["steps"].get<int>(), 0);
 }
 
+TEST(PropagateCommand, Dprkn12MatchesTheClosedFormAndRefusesDrag) {
+  // The same REFERENCES case 2 with the Runge-Kutta-Nystrom 12(10) pair: within 1 mm of the
+  // closed form, in fewer steps than DOP853 at the same tolerance; a drag model (velocity
+  // dependent) is an InputError naming the cause, not a silently wrong flight.
+  PropagateOptions o;
+  o.forces = "two-body";
+  o.gravity = "ggm05s";
+  o.rtol = o.atol = 1e-13;
+  o.json = true;
+  o.integrator = "dprkn12";
+  std::ostringstream out;
+  run_propagate(o, out);
+  const auto j = nlohmann::json::parse(out.str());
+  const double dx = j["r_km"][0].get<double>() + 5971.194191670, dy = j["r_km"][1].get<double>() - 3945.506653223,
+               dz = j["r_km"][2].get<double>() - 2864.636618417;
+  const double err_m = std::sqrt(dx * dx + dy * dy + dz * dz) * 1e3;
+  o.integrator = "dop853";
+  std::ostringstream out853;
+  run_propagate(o, out853);
+  const auto j853 = nlohmann::json::parse(out853.str());
+  std::printf("lotus propagate two-body, dprkn12: %.3e m, %d steps (dop853 %d)\n", err_m, j["steps"].get<int>(),
+              j853["steps"].get<int>());
+  EXPECT_LT(err_m, 1e-3);
+  EXPECT_EQ(j["integrator"], "dprkn12");
+  EXPECT_LT(j["steps"].get<int>(), j853["steps"].get<int>());
+  o.integrator = "dprkn12";
+  o.drag = "exponential";
+  std::ostringstream out_drag;
+  EXPECT_THROW(run_propagate(o, out_drag), InputError);
+}
+
 TEST(PropagateCommand, AllForcesRunToTheEnd) {
   PropagateOptions o;
   o.forces = "zonal";
