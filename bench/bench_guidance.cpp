@@ -14,25 +14,15 @@
 #include "core/guidance/dag.hpp"
 #include "core/guidance/qlaw.hpp"
 #include "core/integrators/held_engine.hpp"
+#include "studies/gto_geo/gto_geo_problem.hpp"
 
 using namespace lotus;
 
 namespace {
 
-// ---- gto-geo-qlaw (canonical units: mu = 1, GEO radius = 1) ----
-const Keplerian<double> kGto0{0.578004933118300, 0.730089040252759, 0.401425727958696,
-                              1.745329251994330, 4.712388980384690, 0.401425727958696};
-
-QLawConfig gto_geo_qlaw_config() {
-  QLawConfig c;
-  c.mu_km3_s2 = 1.0;
-  c.target = {1.0, 0.0, 0.0, 0.0, 0.0, 0.0};
-  c.weights = {3.0, 1.0, 1.0, 1.0, 1.0};
-  c.tolerances = {1e-3, 1e-3, 1e-3, 1e-3, 1e-3};
-  c.shaping = {3.0, 4.0, 2.0, 0.01, 1.0, 1.0, 0.1};
-  c.coasting = {0.2, 0.3, 36};
-  return c;
-}
+// ---- gto-geo-qlaw (canonical units: mu = 1, GEO radius = 1; studies/gto_geo/gto_geo_problem.hpp) ----
+const Keplerian<double>& kGto0 = gto_geo::kStart;
+QLawConfig gto_geo_qlaw_config() { return gto_geo::qlaw_config(); }
 
 DagParams gto_geo_dag_params() {
   DagParams p;
@@ -52,13 +42,7 @@ double thrust_case(std::size_t k) {
 
 template <class Law, Formulation F>
 GuidedSystem<dvec, Law, F> gto_geo_system(const Law& law) {
-  GuidedSystem<dvec, Law, F> sys;
-  sys.forces.gravity = {GravityModel{1.0, 0.0, {}}, 0};
-  sys.law = law;
-  sys.mdot_kg_s = dvec(0.0031);
-  sys.dry_mass_kg = dvec(0.1);
-  sys.altitude_floor_km = 0.05;
-  return sys;
+  return gto_geo::system<dvec, Law, F>(law);  // the thrust is set per case by the loader
 }
 
 template <class Law, Formulation F, class Scheme = ode::Dop853>
@@ -215,15 +199,7 @@ void law_command(benchmark::State& st, const Law& law) {
 }
 void BM_qlaw_command_scalar(benchmark::State& st) { law_command<double>(st, QLaw(gto_geo_qlaw_config())); }
 void BM_qlaw_command_simd(benchmark::State& st) { law_command<dvec>(st, QLaw(gto_geo_qlaw_config())); }
-DagParams dag_canonical_params() {
-  DagParams p;
-  p.mu_km3_s2 = 1.0;
-  p.initial = kGto0;
-  p.a_km = dag_target(1.0, 1e-3);
-  p.e = dag_target(0.0, 1e-3);
-  p.i_rad = dag_target(0.0, 1e-3);
-  return p;
-}
+DagParams dag_canonical_params() { return gto_geo::dag_params(); }
 /// The gto-geo transfer with the DAG law (targets a = 1, e = 0, i = 0, tolerances 1e-3; unit
 /// weights, no coasting) on the held-control scheme; args as BM_gto_geo_qlaw_held.
 void BM_gto_geo_dag_held(benchmark::State& st) {

@@ -19,49 +19,26 @@
 #include "core/guidance/qlaw.hpp"
 #include "core/integrators/held_engine.hpp"
 #include "optim/moo/pareto.hpp"
+#include "studies/gto_geo/gto_geo_problem.hpp"
 
 namespace lotus::studies {
 
 namespace {
 
-// BENCHMARKS.md `gto-geo-qlaw`.
-const Keplerian<double> kGto0{0.578004933118300, 0.730089040252759, 0.401425727958696,
-                              1.745329251994330, 4.712388980384690, 0.401425727958696};
-constexpr double kThrust = 0.0149, kMdot = 0.0031, kTol = 1e-3, kTimeLimitTU = 400.0;
+constexpr double kTimeLimitTU = 400.0;
 // pyqlaw's published run of the same problem (BENCHMARKS.md): 107.82 TU, final mass 0.82246.
 constexpr double kPyqlawTofTU = 107.82, kPyqlawMass = 0.82246;
+const Keplerian<double>& kGto0 = gto_geo::kStart;
 
 QLawConfig qlaw_config(std::span<const double> x) {
-  QLawConfig c;
-  c.mu_km3_s2 = 1.0;
-  c.target = {1.0, 0.0, 0.0, 0.0, 0.0, 0.0};
-  c.weights = {x[0], x[1], x[1], x[2], x[2]};
-  c.tolerances = {kTol, kTol, kTol, kTol, kTol};
-  c.shaping = {3.0, 4.0, 2.0, 0.01, 1.0, 1.0, 0.1};
-  c.coasting = {x[4], x[3], 36};
-  return c;
+  return gto_geo::qlaw_config({x[0], x[1], x[1], x[2], x[2]}, x[4], x[3]);
 }
 
-DagParams dag_params(std::span<const double> x) {
-  DagParams p;
-  p.mu_km3_s2 = 1.0;
-  p.initial = kGto0;
-  p.a_km = dag_target(1.0, kTol, x[0], x[3]);
-  p.e = dag_target(0.0, kTol, x[1], x[3]);
-  p.i_rad = dag_target(0.0, kTol, x[2], x[3]);
-  return p;
-}
+DagParams dag_params(std::span<const double> x) { return gto_geo::dag_params(x[0], x[1], x[2], x[3]); }
 
 template <class Law>
 GuidedSystem<double, Law, Formulation::mee> system_of(const Law& law) {
-  GuidedSystem<double, Law, Formulation::mee> sys;
-  sys.forces.gravity = {GravityModel{1.0, 0.0, {}}, 0};
-  sys.law = law;
-  sys.thrust_n = kThrust * 1e3;  // N / kg / 1000 = canonical acceleration at m = 1
-  sys.mdot_kg_s = kMdot;
-  sys.dry_mass_kg = 0.1;
-  sys.altitude_floor_km = 0.05;
-  return sys;
+  return gto_geo::system<double, Law, Formulation::mee>(law);
 }
 
 struct Transfer {
@@ -83,13 +60,7 @@ void verify_adaptive(std::vector<Transfer*>& ts, LawOf&& law_of, int threads) {
   if (ts.empty()) return;
   std::vector<Law> laws;
   for (const Transfer* t : ts) laws.push_back(law_of(std::span<const double>(t->x)));
-  GuidedSystem<double, Law> proto;
-  proto.forces.gravity = {GravityModel{1.0, 0.0, {}}, 0};
-  proto.law = laws[0];
-  proto.thrust_n = kThrust * 1e3;
-  proto.mdot_kg_s = kMdot;
-  proto.dry_mass_kg = 0.1;
-  proto.altitude_floor_km = 0.05;
+  GuidedSystem<double, Law> proto = gto_geo::system<double, Law, Formulation::cartesian>(laws[0]);
   const auto y0 = proto.initial_state(keplerian_to_cartesian(kGto0, 1.0), 1.0);
   ode::Settings st;
   st.rtol = st.atol = 1e-10;

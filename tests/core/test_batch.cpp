@@ -15,18 +15,7 @@
 #include "core/integrators/sampler.hpp"
 
 // ---- allocation counter for the whole test program ----
-// Replacing the global operator new/delete with malloc/free is the standard way to count heap
-// use; GCC's -Wmismatched-new-delete does not see that both are replaced and warns at the call
-// sites of free(): silenced here only.
-#pragma GCC diagnostic ignored "-Wmismatched-new-delete"
-static std::atomic<long> g_allocations{0};
-void* operator new(std::size_t n) {
-  ++g_allocations;
-  if (void* p = std::malloc(n ? n : 1)) return p;
-  throw std::bad_alloc();
-}
-void operator delete(void* p) noexcept { std::free(p); }
-void operator delete(void* p, std::size_t) noexcept { std::free(p); }
+#include "tests/core/allocation_counter.hpp"
 
 using namespace lotus;
 

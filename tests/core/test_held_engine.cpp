@@ -19,23 +19,17 @@
 #include "core/elements/anomaly.hpp"
 #include "core/maneuvers/impulsive.hpp"
 
-// ---- allocation counter for the whole test program (see test_batch.cpp) ----
-#pragma GCC diagnostic ignored "-Wmismatched-new-delete"
-static std::atomic<long> g_allocations{0};
-void* operator new(std::size_t n) {
-  ++g_allocations;
-  if (void* p = std::malloc(n ? n : 1)) return p;
-  throw std::bad_alloc();
-}
-void operator delete(void* p) noexcept { std::free(p); }
-void operator delete(void* p, std::size_t) noexcept { std::free(p); }
+// ---- allocation counter for the whole test program ----
+#include "tests/core/allocation_counter.hpp"
 
 using namespace lotus;
 
 namespace {
 constexpr double kMu = 398600.4418;
 
-// The gto-geo-qlaw problem of BENCHMARKS.md (canonical units, mu = 1, GEO radius = 1).
+// The gto-geo-qlaw problem of BENCHMARKS.md (canonical units, mu = 1, GEO radius = 1), written
+// out from BENCHMARKS.md here rather than taken from studies/gto_geo/gto_geo_problem.hpp: the core
+// tests do not depend on the studies layer, and a wrong constant there shows as a difference.
 const Keplerian<double> kGto0{0.578004933118300, 0.730089040252759, 0.401425727958696,
                               1.745329251994330, 4.712388980384690, 0.401425727958696};
 QLawConfig gto_geo_config() {

@@ -21,16 +21,8 @@
 #include "core/integrators/rk_engine.hpp"
 #include "core/integrators/rkn_engine.hpp"
 
-// ---- allocation counter for the whole test program (pattern of test_batch.cpp) ----
-#pragma GCC diagnostic ignored "-Wmismatched-new-delete"
-static std::atomic<long> g_allocations{0};
-void* operator new(std::size_t n) {
-  ++g_allocations;
-  if (void* p = std::malloc(n ? n : 1)) return p;
-  throw std::bad_alloc();
-}
-void operator delete(void* p) noexcept { std::free(p); }
-void operator delete(void* p, std::size_t) noexcept { std::free(p); }
+// ---- allocation counter for the whole test program ----
+#include "tests/core/allocation_counter.hpp"
 
 using namespace lotus;
 

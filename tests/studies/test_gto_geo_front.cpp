@@ -87,6 +87,8 @@ TEST(GtoGeoFront, ReferenceSettingsEqualAHeldFlight) {
   const auto j = nlohmann::json::parse(slurp(dir + "/summary.json"));
   const auto& ref = j["laws"][0]["reference_settings"];
   ASSERT_EQ(j["laws"][0]["law"], "qlaw");
+  // set up here from BENCHMARKS.md's numbers, not from gto_geo_problem.hpp: a wrong constant
+  // there shows as a difference
   QLawConfig c;
   c.mu_km3_s2 = 1.0;
   c.target = {1.0, 0.0, 0.0, 0.0, 0.0, 0.0};
@@ -101,10 +103,10 @@ TEST(GtoGeoFront, ReferenceSettingsEqualAHeldFlight) {
   sys.mdot_kg_s = 0.0031;
   sys.dry_mass_kg = 0.1;
   sys.altitude_floor_km = 0.05;
-  ode::Settings st;
-  st.hold_step_rad = 2.5 * rad_per_deg;
   const Keplerian<double> k0{0.578004933118300, 0.730089040252759, 0.401425727958696,
                              1.745329251994330, 4.712388980384690, 0.401425727958696};
+  ode::Settings st;
+  st.hold_step_rad = 2.5 * rad_per_deg;
   ode::HeldEngine<ode::Rk4, decltype(sys), double> eng(sys, st);
   eng.start(0.0, sys.initial_state(keplerian_to_cartesian(k0, 1.0), 1.0), 400.0);
   eng.run();
