@@ -20,6 +20,7 @@
 #include "optim/collocation/low_thrust_ocp.hpp"
 #include "studies/forces/presets.hpp"
 #include "studies/mission/flight.hpp"
+#include "studies/mission/leg_setup.hpp"
 #include "studies/scenario/scenario_file.hpp"
 
 namespace lotus::studies {
@@ -28,18 +29,6 @@ namespace {
 
 namespace fs = std::filesystem;
 constexpr const char* kWhere = "lotus ocp";
-
-/// The orbit average of the osculating a over the next revolution of free flight (256 samples),
-/// as pareto_command.cpp's and mission_runner.cpp's mean_a.
-double mean_a(const FlightContext& fc, const ForceModel& fm, const Body& b, double mu) {
-  const double a_osc = cartesian_to_keplerian(b.s, mu).a_km;
-  const double period = two_pi * std::sqrt(a_osc * a_osc * a_osc / mu);
-  double sum = 0.0;
-  int n = 0;
-  coast(fc, fm, b, b.t_s + period, [&](const Body& s) { sum += cartesian_to_keplerian(s.s, mu).a_km; ++n; },
-        period / 256.0);
-  return n > 0 ? sum / n : a_osc;
-}
 
 /// Where the solution thrusts: time averages over the segments (each segment's control at its
 /// midpoint) of eta |u| (thrust), eta u_i (in-track), eta u_c (cross-track), in 12 bins of the
@@ -125,14 +114,9 @@ int ocp_command(const OcpCommandOptions& opt, std::ostream& out, std::ostream& l
   fc.epoch_tt_s = epoch_tt_s;
   fc.settings.rtol = sc.propagator.rtol;
   fc.settings.atol = sc.propagator.atol;
-  Keplerian<double> k{o.a_km, o.e, o.i_deg * rad_per_deg, o.raan_deg * rad_per_deg, o.argp_deg * rad_per_deg,
-                      o.ta_deg * rad_per_deg};
-  CartesianState<double> st = keplerian_to_cartesian(k, mu);
-  if (sc.propagator.semi_major_axis == "mean")
-    for (int it = 0; it < 3; ++it) {
-      k.a_km += o.a_km - mean_a(fc, forces, Body{0.0, st, 1.0}, mu);
-      st = keplerian_to_cartesian(k, mu);
-    }
+  const CartesianState<double> st =
+      mean_start(o, initial_state(sc, o, "chaser.orbit", epoch_tt_s, mu), fc, forces, mu,
+                 sc.propagator.semi_major_axis == "mean");
   Body b{0.0, st, sc.chaser.dry_mass_kg + sc.chaser.propellant_kg};
   if (ph.coast_before_s > 0.0) b = coast_to(fc, forces, b, ph.coast_before_s);
 

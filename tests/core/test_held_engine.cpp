@@ -86,7 +86,7 @@ TEST(HeldEngine, KeplerTimeInTrueLongitude) {
   // the time at which L has advanced is Kepler's. Source: Kepler's equation
   // (core/kepler/mean_anomaly.hpp) for the true anomaly at the end time. The scheme's error is
   // RK4's on dt/dL = p^1.5 / (sqrt(mu) w^2) with 5 deg steps; tolerance 1e-5 rad in L after three
-  // revolutions (measured ~2e-6), and p..k unchanged to 1e-13 (their rates are exactly 0).
+  // revolutions (measured 4.3e-7), and p..k unchanged to 1e-13 (their rates are exactly 0).
   auto sys = gto_geo_system<double>(QLaw(gto_geo_config()));
   sys.thrust_n = 0.0;
   sys.mdot_kg_s = 0.0;
