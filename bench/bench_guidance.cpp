@@ -2,9 +2,11 @@
 //  * one Q-law / DAG command (scalar and per SIMD lane);
 //  * `gto-geo-qlaw`: N converged transfers through the batch engine, thrust varied by +-10 %
 //    across cases so that lanes finish at different times; Cartesian and MEE formulations;
-//  * GTO to GEO with the DAG law (targets a, e, i): REFERENCES case 10 (Ruggiero et al.'s 89 mN
-//    spacecraft), since on the canonical gto-geo-qlaw problem (thrust/gravity ~0.015) the DAG
-//    stalls at a coasting switch (step limit at t = 61.9 TU; core/guidance/README_dag.md).
+//  * the same transfer with the DAG law (targets a, e, i) on the held scheme, with the published
+//    blend and with the efficiency-weighted one (the benchmark setting);
+//  * GTO to GEO with the DAG law: REFERENCES case 10 (Ruggiero et al.'s 89 mN spacecraft), on the
+//    held and the adaptive scheme (on the canonical problem the adaptive scheme stalls at a
+//    coasting switch: step limit at t = 61.9 TU; core/guidance/README_dag.md).
 #include <benchmark/benchmark.h>
 
 #include <cmath>
@@ -221,13 +223,32 @@ BENCHMARK(BM_gto_geo_dag_front_held)
     ->Args({64, 1, 25, 1, 1})->Args({64, 2, 25, 1, 1})->Args({1024, 2, 25, 1, 1})
     ->Unit(benchmark::kMillisecond)->UseRealTime()->Iterations(1);
 BENCHMARK(BM_gto_geo_dag_held)
-    ->Args({64, 1, 50, 1, 1})->Args({64, 1, 25, 1, 1})->Args({64, 2, 25, 1, 1})->Args({64, 1, 10, 1, 1})
+    ->Args({64, 1, 50, 1, 1})->Args({64, 1, 25, 1, 1})->Args({64, 2, 25, 1, 1})->Args({1024, 2, 25, 1, 1})
+    ->Args({64, 1, 10, 1, 1})
+    ->Unit(benchmark::kMillisecond)->UseRealTime()->Iterations(1);
+/// The DAG benchmark setting: the same law with each direction weighted by its own efficiency
+/// (DagBlend::efficiency_weighted, eq. 10's W_dir as a function of the state): the blended
+/// direction is then continuous, and the end game about the circular equatorial target converges
+/// where the published blend's wanders (results/bench/README.md).
+DagParams dag_benchmark_params() {
+  DagParams p = dag_canonical_params();
+  p.blend = DagBlend::efficiency_weighted;
+  return p;
+}
+void BM_gto_geo_dag_ew_held(benchmark::State& st) {
+  run_gto_geo<Dag, Formulation::mee, ode::HeldLongitude<ode::Rk4>>(st, Dag(dag_benchmark_params()), held_settings(st));
+}
+BENCHMARK(BM_gto_geo_dag_ew_held)
+    ->Args({64, 1, 25, 1, 1})->Args({64, 2, 25, 1, 1})->Args({1024, 1, 25, 1, 1})->Args({1024, 2, 25, 1, 1})
+    ->Args({65536, 2, 25, 1, 1})->Args({1024, 2, 50, 1, 1})->Args({1024, 2, 10, 1, 1})
     ->Unit(benchmark::kMillisecond)->UseRealTime()->Iterations(1);
 void BM_dag_command_scalar(benchmark::State& st) { law_command<double>(st, Dag(dag_canonical_params())); }
 void BM_dag_command_simd(benchmark::State& st) { law_command<dvec>(st, Dag(dag_canonical_params())); }
+void BM_dag_ew_command_simd(benchmark::State& st) { law_command<dvec>(st, Dag(dag_benchmark_params())); }
 BENCHMARK(BM_qlaw_command_scalar);
 BENCHMARK(BM_qlaw_command_simd);
 BENCHMARK(BM_dag_command_scalar);
 BENCHMARK(BM_dag_command_simd);
+BENCHMARK(BM_dag_ew_command_simd);
 
 }  // namespace

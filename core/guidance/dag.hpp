@@ -167,23 +167,33 @@ inline T dag_argp_cos_nu_star(const T& e) {
   return c;
 }
 
-/// Per-element optimal directions and efficiencies at (e, i, argp, true anomaly). Only the
-/// elements whose bit is set in `mask` (bit dag::A, ...) are evaluated; the others are left at
-/// direction (0, 1, 0) and efficiency 0.
+/// The orbit angles the per-element laws need, as cosines and sines: of the inclination (ci, si),
+/// the argument of periapsis (cw, sw) and the true anomaly (cn, sn). The law itself needs no
+/// angle, only these; dag_geometry gets them from the Cartesian state without a trigonometric
+/// function.
 template <class T>
-inline DagElementLaws<T> dag_element_laws(const T& e_in, const T& inc, const T& argp, const T& ta,
-                                          unsigned mask = 0x1fu) {
+struct DagAngles {
+  T ci, si, cw, sw, cn, sn;
+};
+
+/// Per-element optimal directions and efficiencies at eccentricity e and the orbit angles `g`.
+/// Only the elements whose bit is set in `mask` (bit dag::A, ...) are evaluated; the others are
+/// left at direction (0, 1, 0) and efficiency 0.
+template <class T>
+[[gnu::always_inline]] inline DagElementLaws<T> dag_element_laws(const T& e_in, const DagAngles<T>& g,
+                                                                   unsigned mask = 0x1fu) {
   using dag_detail::sign1;
   DagElementLaws<T> out;
+  const T zero(0.0), one(1.0);  // broadcast once (out of line in libstdc++'s simd otherwise)
   for (int j = 0; j < dag::N; ++j) {
-    out.dir[j] = Vec3<T>(T(0.0), T(1.0), T(0.0));
-    out.eta[j] = T(0.0);
+    out.dir[j] = Vec3<T>(zero, one, zero);
+    out.eta[j] = zero;
   }
   const T e = lm::min(e_in, T(dag::e_max));
-  const T cn = lm::cos(ta), sn = lm::sin(ta);
+  const T &cn = g.cn, &sn = g.sn, &cw = g.cw, &sw = g.sw;
   const T q = 1.0 + e * cn;  // p / r
-  const T u = argp + ta;
-  const T cu = lm::cos(u), su = lm::sin(u);
+  // u = argp + ta by the addition theorems
+  const T cu = cw * cn - sw * sn, su = sw * cn + cw * sn;
 
   if (mask & (1u << dag::A)) {
     // Eq. 1: alpha = atan(e sin nu / (1 + e cos nu)), beta = 0: along the velocity, whose RIC
@@ -213,7 +223,6 @@ inline DagElementLaws<T> dag_element_laws(const T& e_in, const T& inc, const T& 
     out.dir[dag::E] = Vec3<T>(sn / n, gi / n, T(0.0));
     out.eta[dag::E] = 0.5 * n;
   }
-  const T cw = lm::cos(argp), sw = lm::sin(argp);
   if (mask & (1u << dag::I)) {
     // Eq. 3: beta = sgn(cos u) 90 deg. Eq. 13 with the absolute values the printed form lacks
     // (without them eta_i < 0 on half the orbit): max over nu of |cos u| / (1 + e cos nu) is
@@ -235,8 +244,8 @@ inline DagElementLaws<T> dag_element_laws(const T& e_in, const T& inc, const T& 
     // sqrt(p/mu)/e dropped). sin i is floored (singular at i = 0, 180 deg, where argp itself is
     // undefined); the in-plane part has norm >= 1, so the normalisation never divides by 0.
     const T w = 1.0 + 1.0 / q;  // 1 + r/p = (2 + e cos nu) / (1 + e cos nu)
-    const T si = lm::max(lm::sin(inc), T(dag::sin_i_floor));
-    const T gr = -cn, gi = w * sn, gc = -(e * lm::cos(inc) * su) / (q * si);
+    const T si = lm::max(g.si, T(dag::sin_i_floor));
+    const T gr = -cn, gi = w * sn, gc = -(e * g.ci * su) / (q * si);
     const T n = lm::sqrt(gr * gr + gi * gi + gc * gc);
     out.dir[dag::ARGP] = Vec3<T>(gr / n, gi / n, gc / n);
     // Eq. 15 measures the in-plane part only (as IEPC-2011-102 does): eta = |g_in(nu)| / max |g_in|
@@ -253,10 +262,76 @@ inline DagElementLaws<T> dag_element_laws(const T& e_in, const T& inc, const T& 
   return out;
 }
 
+/// The same at (e, i, argp, true anomaly) given as angles (rad).
+template <class T>
+inline DagElementLaws<T> dag_element_laws(const T& e, const T& inc, const T& argp, const T& ta, unsigned mask = 0x1fu) {
+  return dag_element_laws(e, DagAngles<T>{lm::cos(inc), lm::sin(inc), lm::cos(argp), lm::sin(argp), lm::cos(ta), lm::sin(ta)}, mask);
+}
+
+/// What the law needs of the osculating orbit: a, e, i, the orbit angles as cosines and sines,
+/// and RAAN and argp as angles (only when targeted: `angles` true).
+template <class T>
+struct DagGeometry {
+  T a_km, e, i, raan, argp;
+  DagAngles<T> ang;
+};
+
+/// The osculating geometry from the Cartesian state without trigonometric functions (the law is
+/// evaluated once per held segment of every lane: sin and cos cost more than the rest of it,
+/// since lm::sin/cos run lane by lane). With p = h^2 / mu (Vallado eqs. 2-53 to 2-58):
+///   e cos nu = p / r - 1,   e sin nu = h (r . v) / (mu r)   (the orbit equation and its rate),
+///   cos i = h_z / h,  sin i = |h_xy| / h,  node n = (-h_y, h_x, 0) / |h_xy|,
+///   cos u = n . r / r,  sin u = (n x r) . h / (h r),  argp = u - nu (addition theorems).
+/// Conventions where an angle is undefined, as cartesian_to_keplerian's: node along x when
+/// equatorial (sin i <= equatorial_tol); nu = 0 (periapsis at the node) when e == 0. The
+/// inclination is atan2(|h_xy|, h_z), by lm::vatan2 (std::atan2 runs lane by lane).
+template <class T>
+inline DagGeometry<T> dag_geometry(const CartesianState<T>& s, double mu, bool angles) {
+  using namespace elements_detail;
+  const Vec3<T>& r = s.r_km;
+  const Vec3<T>& v = s.v_km_s;
+  const T rmag = norm(r);
+  const Vec3<T> hv = cross(r, v);
+  const T h2 = norm2(hv);
+  const T h = lm::sqrt(h2);
+  const T p = h2 * (1.0 / mu);
+  const T ecn = p / rmag - 1.0;
+  const T esn = h * dot(r, v) / (mu * rmag);
+  const T e = lm::sqrt(ecn * ecn + esn * esn);
+  const mask_t<T> round = e > 0.0;
+  const T inv_e = 1.0 / select(round, e, T(1.0));
+  DagGeometry<T> g;
+  g.e = e;
+  g.a_km = p / ((1.0 - e) * (1.0 + e));
+  const T nxy = lm::sqrt(hv.x * hv.x + hv.y * hv.y);
+  const T inv_h = 1.0 / h;
+  g.ang.ci = hv.z * inv_h;
+  g.ang.si = nxy * inv_h;
+  g.i = lm::vatan2(nxy, hv.z);
+  g.ang.cn = select(round, ecn * inv_e, T(1.0));
+  g.ang.sn = select(round, esn * inv_e, T(0.0));
+  const mask_t<T> equatorial = nxy <= equatorial_tol * h;
+  const T inv_nxy = 1.0 / select(equatorial, T(1.0), nxy);
+  const T nx = select(equatorial, T(1.0), -hv.y * inv_nxy), ny = select(equatorial, T(0.0), hv.x * inv_nxy);
+  const T inv_r = 1.0 / rmag;
+  const T cu = (nx * r.x + ny * r.y) * inv_r;
+  const T su = ((ny * r.z) * hv.x - (nx * r.z) * hv.y + (nx * r.y - ny * r.x) * hv.z) * (inv_h * inv_r);
+  g.ang.cw = cu * g.ang.cn + su * g.ang.sn;
+  g.ang.sw = su * g.ang.cn - cu * g.ang.sn;
+  if (angles) {
+    g.raan = select(equatorial, T(0.0), wrap_two_pi(lm::vatan2(hv.x, -hv.y)));
+    g.argp = wrap_two_pi(lm::vatan2(g.ang.sw, g.ang.cw));
+  } else {
+    g.raan = T(0.0);
+    g.argp = T(0.0);
+  }
+  return g;
+}
+
 /// Everything the law computes at one state (for diagnostics and tests).
 template <class T>
 struct DagEval {
-  Keplerian<T> kep;                  ///< osculating elements
+  DagGeometry<T> geo;                ///< osculating a, e, i and orbit angles (dag_geometry)
   DagElementLaws<T> laws;            ///< per-element directions and efficiencies (as derived)
   std::array<T, dag::N> eta{};       ///< efficiencies the law uses (e, argp phase-regularised)
   std::array<T, dag::N> err{};       ///< COE_t - COE (angles wrapped to [-pi, pi))
@@ -374,6 +449,7 @@ class Dag {
         std::sin(p.i_rad.value) <= std::sin(std::min(p.i_rad.tol, 0.5 * pi)))
       throw InputError(where, "raan_rad.on", "true",
                        "RAAN is undefined on the equatorial target orbit (sin i.value <= sin i.tol): leave it free");
+    angles_ = on_[dag::RAAN] || on_[dag::ARGP];
     if (mask_ == 0u)
       throw InputError(where, "targets", "none", "at least one of a_km, e, i_rad, raan_rad, argp_rad must be on");
     if (!(weight_sum > 0.0))
@@ -396,18 +472,18 @@ class Dag {
   template <class T>
   DagEval<T> evaluate(const CartesianState<T>& s, const T& accel_km_s2) const {
     DagEval<T> ev;
-    ev.kep = cartesian_to_keplerian(s, mu_);
-    ev.laws = dag_element_laws(ev.kep.e, ev.kep.i, ev.kep.argp, ev.kep.ta, mask_);
+    ev.geo = dag_geometry(s, mu_, angles_);
+    ev.laws = dag_element_laws(ev.geo.e, ev.geo.ang, mask_);
     ev.eta = ev.laws.eta;
     if (p_.phase_reg > 0.0 && (mask_ & ((1u << dag::E) | (1u << dag::ARGP)))) {
       const T eps = accel_km_s2 * norm2(s.r_km) * (1.0 / mu_);
       const T ke = p_.phase_reg * eps;
-      const T e2 = ev.kep.e * ev.kep.e;
+      const T e2 = ev.geo.e * ev.geo.e;
       const T lambda = e2 / (e2 + ke * ke + 1e-300);
       for (int j : {dag::E, dag::ARGP}) ev.eta[j] = 1.0 - lambda * (1.0 - ev.laws.eta[j]);
     }
     ev.convergence = T(-1.0);
-    const T value[dag::N] = {ev.kep.a_km, ev.kep.e, ev.kep.i, ev.kep.raan, ev.kep.argp};
+    const T value[dag::N] = {ev.geo.a_km, ev.geo.e, ev.geo.i, ev.geo.raan, ev.geo.argp};
     bool first = true;
     for (int j = 0; j < dag::N; ++j) {
       if (!on_[j]) continue;
@@ -424,7 +500,7 @@ class Dag {
   }
 
   template <class T>
-  GuidanceCommand<T> command(const CartesianState<T>& s, [[maybe_unused]] const T& mass_kg,
+  [[gnu::flatten]] GuidanceCommand<T> command(const CartesianState<T>& s, [[maybe_unused]] const T& mass_kg,
                              const T& accel_km_s2) const {
     GuidanceCommand<T> c;
     if (mask_ == 0u) {
@@ -454,9 +530,9 @@ class Dag {
   }
 
   template <class T>
-  T convergence(const CartesianState<T>& s) const {
+  [[gnu::flatten]] T convergence(const CartesianState<T>& s) const {
     if (mask_ == 0u) return T(-1.0);
-    const Keplerian<T> k = cartesian_to_keplerian(s, mu_);
+    const DagGeometry<T> k = dag_geometry(s, mu_, angles_);
     const T value[dag::N] = {k.a_km, k.e, k.i, k.raan, k.argp};
     T c = T(-1e300);
     for (int j = 0; j < dag::N; ++j) {
@@ -476,6 +552,7 @@ class Dag {
   bool any_threshold_ = false;
   double inv_n_targets_ = 1.0;
   unsigned mask_ = 0u;
+  bool angles_ = false;  ///< RAAN or argp targeted: dag_geometry computes them as angles
 };
 
 }  // namespace lotus

@@ -171,6 +171,34 @@ template <class T>
 inline T clamp(const T& x, const T& lo, const T& hi) {
   return min(max(x, lo), hi);
 }
+/// atan2(y, x) in lane arithmetic: one polynomial for double and for SIMD packs, so a SIMD lane
+/// gives exactly the scalar result and a pack costs about one scalar call (std::atan2 runs lane by
+/// lane). Not bit-identical to std::atan2: within 2 ulp of it (tests/core/test_lane.cpp measures).
+/// Method: Cephes atan (S. L. Moshier, Methods and Programs for Mathematical Functions, 1989):
+/// t = min(|x|, |y|) / max(|x|, |y|) in [0, 1]; for t > 0.66, atan t = pi/4 + atan((t - 1)/(t + 1));
+/// on [0, 0.66] atan t = t + t^3 P(t^2) / Q(t^2), with Moshier's degree 4/5 minimax coefficients
+/// (peak relative error 2.6e-18 on the interval); then the octant and the quadrant. (0, 0) -> 0.
+template <class T>
+inline T vatan2(const T& y, const T& x) {
+  const T ax = abs(x), ay = abs(y);
+  const T hi = max(ax, ay), lo = min(ax, ay);
+  const auto some = hi > 0.0;
+  T t = lo / select(some, hi, T(1.0));
+  const auto mid = t > 0.66;
+  t = select(mid, (t - 1.0) / (t + 1.0), t);
+  const T z = t * t;
+  const T pz = (((-8.750608600031904122785e-1 * z - 1.615753718733365076637e1) * z - 7.500855792314704667340e1) * z -
+                1.228866684490136173410e2) * z - 6.485021904942025371773e1;
+  const T qz = ((((z + 2.485846490142306297962e1) * z + 1.650270098316988542046e2) * z + 4.328810604912902668951e2) * z +
+                4.853903996359136964868e2) * z + 1.945506571482613964425e2;
+  // pi/4 as 0.785398163397448279 + 3.06e-17 (Cephes' MOREBITS / 2): the tail added first
+  T a = t + (t * (z * pz / qz) + select(mid, T(3.061616997868382943065e-17), T(0.0)));
+  a = a + select(mid, T(7.85398163397448309616e-1), T(0.0));
+  a = select(ay > ax, 1.57079632679489661923 - a, a);  // octant: atan(1/t) = pi/2 - atan t
+  a = select(x < 0.0, 3.14159265358979323846 - a, a);  // quadrant
+  a = select(some, a, T(0.0));
+  return select(y < 0.0, -a, a);
+}
 /// x*x, spelled once.
 template <class T>
 inline T sq(const T& x) {

@@ -293,6 +293,40 @@ TEST(DagLaws, EachEfficiencyIsItsRateOverTheOrbitMaximum) {
 // Traps of the published equations
 // =================================================================================================
 
+TEST(DagLaws, GeometryWithoutTrigonometryEqualsTheClassicalElements) {
+  // dag_geometry takes a, e, i and the cosines and sines of i, argp and nu from the Cartesian state
+  // by the orbit equation and its rate (Vallado eqs. 2-53 to 2-58) instead of angles; reference:
+  // cartesian_to_keplerian (Vallado Algorithm 9, tested against Vallado Example 2-5 in
+  // test_elements) and std::cos/sin of its angles. 2,000 random orbits, e in [1e-4, 0.95], i in
+  // [0.1, 179.9] deg. Tolerances: a relative 1e-13; e absolute 1e-14 (both computations subtract
+  // terms of order 1 to get e: p / r - 1 here, v x h / mu - r / |r| there, so each carries ~1e-16
+  // absolute); i 1e-13 rad; each cosine and sine 1e-10 absolute (the angles carry the conditioning
+  // 1/e of the periapsis direction, ~1e-12 at e = 1e-4).
+  Rng rng(41);
+  double worst_a = 0.0, worst_e = 0.0, worst_i = 0.0, worst_cs = 0.0;
+  for (int c = 0; c < 2000; ++c) {
+    const Keplerian<double> k{rng.uniform(6800.0, 50000.0), c % 10 == 0 ? 1e-4 : rng.uniform(0.001, 0.95),
+                              rng.uniform(0.1, 179.9) * kDeg, rng.uniform(0, two_pi), rng.uniform(0, two_pi),
+                              rng.uniform(0, two_pi)};
+    const CartesianState<double> s = keplerian_to_cartesian(k, kMu);
+    const Keplerian<double> ref = cartesian_to_keplerian(s, kMu);
+    const DagGeometry<double> g = dag_geometry(s, kMu, true);
+    worst_a = std::max(worst_a, std::abs(g.a_km / ref.a_km - 1.0));
+    worst_e = std::max(worst_e, std::abs(g.e - ref.e));
+    worst_i = std::max(worst_i, std::abs(g.i - ref.i));
+    const double d[] = {g.ang.ci - std::cos(ref.i), g.ang.si - std::sin(ref.i), g.ang.cw - std::cos(ref.argp),
+                        g.ang.sw - std::sin(ref.argp), g.ang.cn - std::cos(ref.ta), g.ang.sn - std::sin(ref.ta),
+                        std::remainder(g.argp - ref.argp, two_pi), std::remainder(g.raan - ref.raan, two_pi)};
+    for (double x : d) worst_cs = std::max(worst_cs, std::abs(x));
+  }
+  std::printf("dag_geometry vs classical elements: a %.1e relative, e %.1e, i %.1e rad, angles %.1e\n", worst_a,
+              worst_e, worst_i, worst_cs);
+  EXPECT_LT(worst_a, 1e-13);
+  EXPECT_LT(worst_e, 1e-14);
+  EXPECT_LT(worst_i, 1e-13);
+  EXPECT_LT(worst_cs, 1e-10);
+}
+
 TEST(DagTraps, PrintedEccentricityEfficiencyIsNotTheRateRatio) {
   // Trap 1: eq. 12 as printed (mission paper's transcription of IEPC-2011-102):
   // eta_e = (1 + 2 e cos nu + cos^2 nu) / (2 (1 + e cos nu)). Against the brute-force ratio
