@@ -8,6 +8,7 @@
 
 #include "core/errors/input_error.hpp"
 #include "core/version/version.hpp"
+#include "studies/batch/batch_command.hpp"
 #include "studies/fidelity/fidelity_command.hpp"
 #include "studies/gto_geo/gto_geo_front.hpp"
 #include "studies/optimal_control/ocp_command.hpp"
@@ -144,6 +145,15 @@ int main(int argc, char** argv) {
   oc->add_flag("--json", ocp.json, "Print the JSON summary on stdout (progress goes to stderr)");
   oc->add_flag("--quiet", ocp.quiet, "No progress lines");
 
+  lotus::studies::BatchCommandOptions bat;
+  auto* ba = app.add_subcommand("batch", "Fly a list of cases (TOML case file: studies/batch/batch_file.hpp) through the "
+                                         "batch engine, cases sharing a prototype on SIMD lanes; writes cases.csv, "
+                                         "summary.json and samples/<name>.csv");
+  ba->add_option("file", bat.file, "Case file, e.g. studies/scenarios/batch_gto_geo.toml")->required();
+  ba->add_option("--out", bat.out_dir, "Results folder (default: results/<file stem>)");
+  ba->add_option("--threads", bat.threads, "Threads (0 = all cores)")->capture_default_str();
+  ba->add_flag("--json", bat.json, "Print the JSON summary on stdout");
+
   CLI11_PARSE(app, argc, argv);
   try {
     if (p->parsed()) {
@@ -156,6 +166,7 @@ int main(int argc, char** argv) {
       lotus::studies::run_propagate(prop, std::cout);
     }
     if (f->parsed()) lotus::studies::run_fidelity(fid, std::cout);
+    if (ba->parsed()) return lotus::studies::batch_command(bat, std::cout, std::cerr);
     if (o->parsed()) return lotus::studies::run_optimize(optz, std::cout);
     if (oc->parsed()) {
       if (!ocp_tofs.empty()) {

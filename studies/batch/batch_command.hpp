@@ -1,0 +1,81 @@
+#pragma once
+// `lotus batch FILE`: flies the cases of a case file (studies/batch/batch_file.hpp documents the
+// format) through the batch engine (core/batch/batch_runner.hpp) and writes one row per case.
+//
+// Grouping. The batch engine flies one system prototype: the law object, the forces, the epoch,
+// the altitude floor, the scheme and its settings, and the recording interval are shared by all
+// its lanes, while the thrust, mass flow, dry mass, initial state, time limit and exhaust speed
+// are per lane (set by the Loader). So the cases are grouped by prototype_key() (equal text =
+// equal prototype; the DAG's initial elements are part of its configuration), each group flies in
+// ONE batch::run call on SIMD packs of lotus::dvec, in order of first appearance, one group after
+// another (each call uses all the threads), and every result is written by its case index. A
+// lane's arithmetic does not depend on the other lanes (core tests check lanes against scalar runs
+// bit for bit), so a case's result is the same whatever the grouping, the thread count and the
+// order of the cases in the file.
+//
+// Output folder (--out, default results/<file stem>):
+//   cases.csv     one row per case, in file order: index, name, status (the Outcome's name, or
+//                 "input_error: <message>" for a case whose set-up failed; its other fields are
+//                 empty), law, scheme, group, tof_s, propellant_kg, dv_m_s (exhaust speed x
+//                 ln(m0/m)), steps (held: segments; adaptive: accepted steps), rejected, the final
+//                 Cartesian state (x_km .. vz_km_s), the final osculating elements (a_km, e, i_deg,
+//                 raan_deg, argp_deg, ta_deg) and mass_kg. Numbers in shortest round-trip form; a
+//                 value that is not finite is left empty (never NaN).
+//   summary.json  counts per outcome, cases, groups, threads, wall time and cases per second
+//                 (flown cases over the wall time of flying them), lane usage
+//   samples/<name>.csv  per recorded case (record_every_s > 0): the rows of batch::sample_rows,
+//                 t_s, Cartesian state, elements, mass, thrust angles (deg), throttle, and, with a
+//                 reference case, the RIC state relative to it (ric_*_km, ric_v*_km_s); the
+//                 reference's state between its samples is cubic Hermite in position (its
+//                 velocity the derivative): exact at the reference's own sample times, so record
+//                 both with the same record_every_s. Where the reference has ended the RIC cells
+//                 are empty.
+// With canonical units (forces.mu_km3_s2) the "km" and "s" columns are length and time units.
+#include <cstddef>
+#include <iosfwd>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "core/batch/batch_runner.hpp"
+#include "core/batch/sample_rows.hpp"
+#include "studies/batch/batch_file.hpp"
+
+namespace lotus::studies {
+
+struct BatchCommandOptions {
+  std::string file;
+  std::string out_dir;  ///< empty: results/<file stem>
+  int threads = 0;      ///< 0: all cores
+  bool json = false;    ///< print summary.json on stdout
+};
+
+struct BatchCaseOutput {
+  std::size_t index = 0;
+  std::string name;
+  std::string status;               ///< the outcome's name, or "input_error: ..."
+  std::optional<InputError> error;  ///< the case's set-up error
+  std::string law, scheme;          ///< "qlaw" | "dag" | "coast", "held" | "adaptive" (empty on an error)
+  std::size_t group = 0;            ///< its batch-engine call (0, 1, ... in order of first appearance)
+  /// As the batch engine returned it: y is the scheme's state vector (held: p, f, g, h, k, L, m;
+  /// adaptive: x, y, z, vx, vy, vz, m); its samples are moved into `samples`.
+  batch::CaseResult<7> result{};
+  CartesianState<double> final_state{};
+  Keplerian<double> final_elements{};
+  std::vector<batch::SampleRow> samples;
+};
+
+struct BatchRunResult {
+  std::vector<BatchCaseOutput> cases;  ///< by case index
+  std::size_t groups = 0;
+  batch::BatchStats stats{};
+};
+
+/// Flies every valid case of `file` on `threads` threads (0: all).
+BatchRunResult run_batch(const BatchFile& file, int threads);
+
+/// The command: reads opt.file, flies it, writes the output folder. Returns 0 when every case was
+/// flown, 1 when some had input errors (their rows say why); a fatal input error is thrown.
+int batch_command(const BatchCommandOptions& opt, std::ostream& out, std::ostream& err);
+
+}  // namespace lotus::studies
