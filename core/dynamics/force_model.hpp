@@ -7,6 +7,7 @@
 // full-fidelity models.)
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <memory>
 #include <optional>
 #include <stdexcept>
@@ -102,7 +103,10 @@ struct ForceModel {
 /// model is scalar code): Earth-fixed position from the field's orientation, WGS-84 geodetic
 /// latitude and height, east longitude, the space weather of that UTC instant. Heights below 0
 /// are clamped to 0 (a stage below the surface stays finite; the altitude event ends the lane).
-/// A date outside the space-weather file is an InputError naming the file.
+/// A date outside the space-weather file is an InputError naming the file. A lane whose time or
+/// position is not finite (a lane that went non-finite, or one never loaded, at r = 0) gets a NaN
+/// density without calling the model: that lane ends as Outcome::non_finite and the other lanes of
+/// the pack fly on (the model's input checks would otherwise throw for the whole pack).
 template <class T>
 inline T nrlmsise00_density(const ForceModel& fm, const T& t_tt, const Vec3<T>& r) {
   const Vec3<T> rf = fm.field->to_fixed(t_tt, r);
@@ -110,6 +114,12 @@ inline T nrlmsise00_density(const ForceModel& fm, const T& t_tt, const Vec3<T>& 
   T rho(0.0);
   for (int l = 0; l < width_v<T>; ++l) {
     const Vec3<double> p = lane(rf, l);
+    const double alt = lane(geo.alt_km, l), t = lane(t_tt, l);
+    if (!std::isfinite(p.x) || !std::isfinite(p.y) || !std::isfinite(p.z) || !std::isfinite(alt) || !std::isfinite(t) ||
+        !(p.x * p.x + p.y * p.y + p.z * p.z > 0.0)) {
+      set_lane(rho, l, std::numeric_limits<double>::quiet_NaN());
+      continue;
+    }
     const double lat_deg = std::atan2(lane(geo.sin_lat, l), lane(geo.cos_lat, l)) * deg_per_rad;
     const double lon_deg = std::atan2(p.y, p.x) * deg_per_rad;
     const double alt_km = std::max(0.0, lane(geo.alt_km, l));

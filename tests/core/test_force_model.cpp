@@ -5,6 +5,7 @@
 #include <cmath>
 #include <cstdio>
 
+#include "core/batch/batch_runner.hpp"
 #include "core/dynamics/orbit_system.hpp"
 #include "core/time/time.hpp"
 
@@ -214,4 +215,53 @@ TEST(ForceModel, Nrlmsise00DragThroughTheForceModel) {
   }
   const dvec rhov = nrlmsise00_density(fm, tv, rv);
   for (int l = 0; l < width_v<dvec>; ++l) EXPECT_EQ(lane(rhov, l), nrlmsise00_density(fm, lane(tv, l), lane(rv, l)));
+}
+
+TEST(ForceModel, Nrlmsise00NonFiniteLaneIsNanAndOthersFly) {
+  // Batch-engine rule: a lane whose state turns non-finite stops with that outcome and disturbs no
+  // other. The NRLMSISE-00 wiring calls the scalar model lane by lane; its input checks throw on a
+  // NaN latitude, which would end the whole pack. Expected: NaN density on a NaN lane and on a lane
+  // at r = 0 (a lane the batch engine never loaded), the other lanes bit for bit their scalar
+  // values; and a batch of one case (three lanes never loaded) flies to its time limit with the
+  // result of the same case flown alone (exact equality: lanes are independent).
+  const double epoch = iso8601_to_tt_s("2022-01-20T06:15:00Z");
+  ForceModel fm;
+  fm.gravity = {ggm05s, 0};
+  fm.atmosphere = AtmosphereModel::nrlmsise00;
+  fm.drag_area_m2 = 0.06;
+  fm.field = EarthField::at_epoch(ggm05s_field(4), epoch, eop_at(epoch));
+  fm.space_weather = std::make_shared<const SpaceWeather>(
+      SpaceWeather::load_cssi_file(std::string(LOTUS_SOURCE_DIR) + "/data/spaceweather/sw19571001.txt"));
+  fm.validate("test");
+  Vec3<dvec> rv;
+  const dvec tv(epoch + 1000.0);
+  set_lane(rv, 0, Vec3<double>{6778.0, 100.0, 300.0});
+  set_lane(rv, 1, Vec3<double>{std::nan(""), 100.0, 300.0});
+  set_lane(rv, 2, Vec3<double>{0.0, 0.0, 0.0});
+  set_lane(rv, 3, Vec3<double>{6800.0, -200.0, 100.0});
+  const dvec rho = nrlmsise00_density(fm, tv, rv);
+  EXPECT_EQ(lane(rho, 0), nrlmsise00_density(fm, epoch + 1000.0, lane(rv, 0)));
+  EXPECT_TRUE(std::isnan(lane(rho, 1)));
+  EXPECT_TRUE(std::isnan(lane(rho, 2)));
+  EXPECT_EQ(lane(rho, 3), nrlmsise00_density(fm, epoch + 1000.0, lane(rv, 3)));
+
+  OrbitSystem<dvec> proto;
+  proto.forces = fm;
+  proto.epoch_tt_s = epoch;
+  const double v = std::sqrt(398600.4418 / 6778.0);
+  const batch::CaseStart<7> c{0.0, {6778.0, 0.0, 0.0, 0.0, v, 0.0, 12.0}, 600.0, 0.0};
+  ode::Settings s;
+  s.rtol = s.atol = 1e-10;
+  std::vector<batch::CaseResult<7>> out;
+  batch::run<ode::Dop853>(1, proto, [&](OrbitSystem<dvec>&, int, std::size_t) { return c; }, s, out, {1, 0});
+  OrbitSystem<double> one;
+  one.forces = fm;
+  one.epoch_tt_s = epoch;
+  ode::Engine<ode::Dop853, OrbitSystem<double>, double> eng(one, s);
+  eng.start(c.t0_s, c.y0, c.t_end_s);
+  eng.run();
+  std::printf("one NRLMSISE-00 case on a 4-lane pack: %s after %ld steps (alone: %ld)\n",
+              std::string(to_string(out[0].outcome)).c_str(), out[0].steps, eng.steps());
+  EXPECT_EQ(out[0].outcome, Outcome::time_limit);
+  for (int q = 0; q < 7; ++q) EXPECT_EQ(out[0].y[q], eng.y()[q]) << q;
 }
