@@ -12,6 +12,8 @@
 // (terminate, Outcome::converged), 3 coasting switch, 4 shadow boundary, 5 duty-cycle switch
 // (restart: the lane's mode toggles and integration goes on).
 #include <cmath>
+#include <type_traits>
+#include <utility>
 
 #include "core/constants/constants.hpp"
 #include "core/dynamics/force_model.hpp"
@@ -49,6 +51,19 @@ struct GuidedSample {
 ///    ed., eq. 6.37): the elements move slowly, so many-revolution transfers take far fewer steps.
 enum class Formulation { cartesian, mee };
 
+/// The law's per-lane parameters (Law::lane_params<T>(): QLawLane, DagLane), or an empty struct for
+/// a law without them.
+struct NoLaneParams {};
+template <class Law, class T>
+struct LawLaneParams {
+  using type = NoLaneParams;
+};
+template <class Law, class T>
+  requires requires(const Law& law) { law.template lane_params<T>(); }
+struct LawLaneParams<Law, T> {
+  using type = decltype(std::declval<const Law&>().template lane_params<T>());
+};
+
 template <class T, class Law, Formulation F = Formulation::cartesian>
 struct GuidedSystem {
   using lane_type = T;
@@ -84,6 +99,35 @@ struct GuidedSystem {
 
   // Lane modes, 1 = on (set by on_start, toggled by restart events).
   T law_on = T(1.0), sun_on = T(1.0), duty_on = T(1.0);
+
+  /// Per-lane law parameters (weights, thresholds, ... : Law::lane_params), so that cases with
+  /// different law settings share a SIMD pack. Unused (the law's own values on every lane) until
+  /// set_law_lane is called.
+  using LaneParams = typename LawLaneParams<Law, T>::type;
+  static constexpr bool has_lane_params = !std::is_same_v<LaneParams, NoLaneParams>;
+  LaneParams law_lanes{};
+  bool law_lanes_on = false;
+
+  /// Lane l flies with the parameters of `lane_law`, which may differ from `law` only in the
+  /// values the law lets vary per lane (InputError otherwise, from Law::set_lane_params). The
+  /// lane's flight is then bit for bit that of a system whose law is `lane_law`.
+  void set_law_lane(int l, const Law& lane_law)
+    requires has_lane_params
+  {
+    if (!law_lanes_on) {
+      law_lanes = law.template lane_params<T>();
+      law_lanes_on = true;
+    }
+    law.set_lane_params(law_lanes, l, lane_law);
+  }
+
+  /// The law's command with this system's per-lane parameters when set.
+  GuidanceCommand<T> law_command(const CartesianState<T>& s, const T& mass_kg, const T& accel_km_s2) const {
+    if constexpr (has_lane_params) {
+      if (law_lanes_on) return law.command(s, mass_kg, accel_km_s2, law_lanes);
+    }
+    return law.command(s, mass_kg, accel_km_s2);
+  }
 
   T throttle() const { return law_on * sun_on * duty_on; }
 
@@ -193,7 +237,7 @@ struct GuidedSystem {
     g[2] = law.convergence(s);
   }
   Hold hold_at(const T& t, const ode::Vec<T, dim>& y, const CartesianState<T>& s) const {
-    const GuidanceCommand<T> c = law.command(s, y[6], thrust_n * 1e-3 / y[6]);
+    const GuidanceCommand<T> c = law_command(s, y[6], thrust_n * 1e-3 / y[6]);
     Hold u;
     u.dir_ric = c.dir_ric;
     u.sw = {coasting ? c.coast_switch : T(1.0), shadow_switch(t, s.r_km), duty_switch(t)};
@@ -239,9 +283,12 @@ struct GuidedSystem {
   /// The law's thrust direction: its direction() when it has one (cheaper), else command()'s.
   Vec3<T> law_direction(const CartesianState<T>& s, const T& mass_kg, const T& accel_km_s2) const {
     if constexpr (requires { law.direction(s, mass_kg, accel_km_s2); }) {
+      if constexpr (has_lane_params) {
+        if (law_lanes_on) return law.direction(s, mass_kg, accel_km_s2, law_lanes);
+      }
       return law.direction(s, mass_kg, accel_km_s2);
     } else {
-      return law.command(s, mass_kg, accel_km_s2).dir_ric;
+      return law_command(s, mass_kg, accel_km_s2).dir_ric;
     }
   }
 
@@ -250,7 +297,7 @@ struct GuidedSystem {
     g[0] = norm(s.r_km) - T(forces.gravity.model.re_km + altitude_floor_km);
     g[1] = y[6] - dry_mass_kg;
     g[2] = law.convergence(s);
-    g[3] = coasting ? law.command(s, y[6], thrust_n * 1e-3 / y[6]).coast_switch +
+    g[3] = coasting ? law_command(s, y[6], thrust_n * 1e-3 / y[6]).coast_switch +
                           select(law_on > T(0.5), T(coast_band), T(-coast_band))
                     : T(1.0);
     g[4] = shadow_switch(t, s.r_km);
@@ -294,7 +341,7 @@ struct GuidedSystem {
     requires std::is_same_v<T, double>
   {
     const CartesianState<double> s = cartesian(y);
-    const GuidanceCommand<double> c = law.command(s, y[6], thrust_n * 1e-3 / y[6]);
+    const GuidanceCommand<double> c = law_command(s, y[6], thrust_n * 1e-3 / y[6]);
     const ThrustAngles<double> ang = angles_from_ric_direction(c.dir_ric);
     return {t, s, cartesian_to_keplerian(s, forces.gravity.model.mu_km3_s2), y[6], ang.alpha_rad, ang.beta_rad,
             throttle()};

@@ -340,6 +340,14 @@ struct DagEval {
   T convergence{};                   ///< max over targeted of |err| / tol - 1
 };
 
+/// The DAG parameters that may differ between the lanes of one SIMD pack (GuidedSystem::
+/// set_law_lane): the direction weights W_dir (floored), the efficiency thresholds and the
+/// inverse spans 1 / max(|COE_t - COE_i|, tol) of the adaptive ratios (eq. 7: the case's start).
+template <class T>
+struct DagLane {
+  std::array<T, dag::N> weight, eta_min, inv_span;
+};
+
 /// The Directional Adaptive Guidance law. Design notes, measurements and known limits:
 /// core/guidance/README_dag.md.
 ///
@@ -471,6 +479,80 @@ class Dag {
   /// accel_km_s2: thrust acceleration available (for the phase regularisation only).
   template <class T>
   DagEval<T> evaluate(const CartesianState<T>& s, const T& accel_km_s2) const {
+    return evaluate_with(s, accel_km_s2, inv_span_);
+  }
+
+  template <class T>
+  [[gnu::flatten]] GuidanceCommand<T> command(const CartesianState<T>& s, [[maybe_unused]] const T& mass_kg,
+                                              const T& accel_km_s2) const {
+    return command_with(s, accel_km_s2, weight_, eta_min_, inv_span_);
+  }
+  /// The same with per-lane weights, thresholds and initial elements (GuidedSystem::set_law_lane):
+  /// bit for bit the command of a law configured with lane l's values, on every lane.
+  template <class T>
+  [[gnu::flatten]] GuidanceCommand<T> command(const CartesianState<T>& s, [[maybe_unused]] const T& mass_kg,
+                                              const T& accel_km_s2, const DagLane<T>& lp) const {
+    return command_with(s, accel_km_s2, lp.weight, lp.eta_min, lp.inv_span);
+  }
+
+  // ---- per-lane parameters (the weights, thresholds and starts of many cases on one pack) ----
+
+  /// This law's direction weights (floored), thresholds and ratio spans on every lane.
+  template <class T>
+  DagLane<T> lane_params() const {
+    DagLane<T> lp;
+    for (std::size_t j = 0; j < dag::N; ++j) {
+      lp.weight[j] = T(weight_[j]);
+      lp.eta_min[j] = T(eta_min_[j]);
+      lp.inv_span[j] = T(inv_span_[j]);
+    }
+    return lp;
+  }
+  /// Sets lane l of `lp` to the weights, thresholds and initial elements of `other`, which must
+  /// differ from this law in those only (InputError otherwise): the targets, tolerances, blend and
+  /// regularisations, and whether any threshold is on, are this law's for the whole pack.
+  template <class T>
+  void set_lane_params(DagLane<T>& lp, int l, const Dag& other) const {
+    const std::string where = "Dag lane";
+    if (other.mask_ != mask_) throw InputError(where, "targets", "differ", "must target the same elements as the pack's law");
+    if (other.any_threshold_ != any_threshold_)
+      throw InputError(where, "eta_min", any_threshold_ ? "all 0" : "> 0",
+                       "thresholds must be on (some eta_min > 0) or off (all 0) as in the pack's law");
+    const DagParams &a = other.p_, &b = p_;
+    const DagTarget* ta[dag::N] = {&a.a_km, &a.e, &a.i_rad, &a.raan_rad, &a.argp_rad};
+    const DagTarget* tb[dag::N] = {&b.a_km, &b.e, &b.i_rad, &b.raan_rad, &b.argp_rad};
+    bool same = a.mu_km3_s2 == b.mu_km3_s2 && a.blend == b.blend && a.hold_band == b.hold_band &&
+                a.phase_reg == b.phase_reg && a.blend_eta_min == b.blend_eta_min;
+    for (int j = 0; j < dag::N; ++j) same = same && ta[j]->value == tb[j]->value && ta[j]->tol == tb[j]->tol;
+    if (!same)
+      throw InputError(where, "params", "differ",
+                       "lanes of one pack may differ in weights, eta_min and initial elements only (targets, "
+                       "tolerances, blend, hold_band, phase_reg, blend_eta_min and mu are the pack's)");
+    for (std::size_t j = 0; j < dag::N; ++j) {
+      set_lane(lp.weight[j], l, other.weight_[j]);
+      set_lane(lp.eta_min[j], l, other.eta_min_[j]);
+      set_lane(lp.inv_span[j], l, other.inv_span_[j]);
+    }
+  }
+
+  template <class T>
+  [[gnu::flatten]] T convergence(const CartesianState<T>& s) const {
+    if (mask_ == 0u) return T(-1.0);
+    const DagGeometry<T> k = dag_geometry(s, mu_, angles_);
+    const T value[dag::N] = {k.a_km, k.e, k.i, k.raan, k.argp};
+    T c = T(-1e300);
+    for (int j = 0; j < dag::N; ++j) {
+      if (!on_[j]) continue;
+      T err = target_[j] - value[j];
+      if (j >= dag::RAAN) err = elements_detail::wrap_pi(err);
+      c = lm::max(c, lm::abs(err) * inv_tol_[j] - 1.0);
+    }
+    return c;
+  }
+
+ private:
+  template <class T, class U>
+  DagEval<T> evaluate_with(const CartesianState<T>& s, const T& accel_km_s2, const std::array<U, dag::N>& inv_span) const {
     DagEval<T> ev;
     ev.geo = dag_geometry(s, mu_, angles_);
     ev.laws = dag_element_laws(ev.geo.e, ev.geo.ang, mask_);
@@ -491,7 +573,7 @@ class Dag {
       if (j >= dag::RAAN) err = elements_detail::wrap_pi(err);
       const T x = lm::abs(err) * inv_tol_[j];
       ev.err[j] = err;
-      ev.ratio[j] = err * inv_span_[j];
+      ev.ratio[j] = err * inv_span[static_cast<std::size_t>(j)];
       ev.activity[j] = dag_detail::smoothstep((x - 1.0) * (1.0 / p_.hold_band));
       ev.convergence = first ? x - 1.0 : lm::max(ev.convergence, x - 1.0);
       first = false;
@@ -499,24 +581,24 @@ class Dag {
     return ev;
   }
 
-  template <class T>
-  [[gnu::flatten]] GuidanceCommand<T> command(const CartesianState<T>& s, [[maybe_unused]] const T& mass_kg,
-                             const T& accel_km_s2) const {
+  template <class T, class U>
+  GuidanceCommand<T> command_with(const CartesianState<T>& s, const T& accel_km_s2, const std::array<U, dag::N>& weight,
+                                  const std::array<U, dag::N>& eta_min, const std::array<U, dag::N>& inv_span) const {
     GuidanceCommand<T> c;
     if (mask_ == 0u) {
       c.coast_switch = T(-1.0);
       return c;
     }
-    const DagEval<T> ev = evaluate(s, accel_km_s2);
+    const DagEval<T> ev = evaluate_with(s, accel_km_s2, inv_span);
     Vec3<T> sum(T(0.0), T(0.0), T(0.0));
     T margin = T(0.0), full2 = T(0.0);
     for (int j = 0; j < dag::N; ++j) {
       if (!on_[j]) continue;
-      T k = ev.activity[j] * ev.ratio[j] * weight_[j];
+      T k = ev.activity[j] * ev.ratio[j] * weight[static_cast<std::size_t>(j)];
       full2 = full2 + k * k;
       if (p_.blend == DagBlend::efficiency_weighted) k = k * ev.eta[j];
       sum += k * ev.laws.dir[j];
-      margin = margin + (ev.eta[j] - eta_min_[j]);
+      margin = margin + (ev.eta[j] - eta_min[static_cast<std::size_t>(j)]);
     }
     const T n = norm(sum);
     const mask_t<T> ok = n > 1e-300;
@@ -529,22 +611,7 @@ class Dag {
     return c;
   }
 
-  template <class T>
-  [[gnu::flatten]] T convergence(const CartesianState<T>& s) const {
-    if (mask_ == 0u) return T(-1.0);
-    const DagGeometry<T> k = dag_geometry(s, mu_, angles_);
-    const T value[dag::N] = {k.a_km, k.e, k.i, k.raan, k.argp};
-    T c = T(-1e300);
-    for (int j = 0; j < dag::N; ++j) {
-      if (!on_[j]) continue;
-      T err = target_[j] - value[j];
-      if (j >= dag::RAAN) err = elements_detail::wrap_pi(err);
-      c = lm::max(c, lm::abs(err) * inv_tol_[j] - 1.0);
-    }
-    return c;
-  }
 
- private:
   DagParams p_{};
   double mu_ = egm96.mu_km3_s2;
   std::array<bool, dag::N> on_{};

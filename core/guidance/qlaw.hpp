@@ -107,19 +107,14 @@ class QLaw {
   template <class T>
   GuidanceCommand<T> command(const CartesianState<T>& s, const T& /*mass_kg*/,
                              const T& /*accel_km_s2*/) const {
-    const QLawElements<T> oe = elements(s);
-    const qlaw_detail::QValue<T> qv = value(oe);
-    const Parts<T> c = parts(oe, qv);
-    const Vec3<T> d = d_at(c, oe.cos_l, oe.sin_l);
-    GuidanceCommand<T> out;
-    mask_t<T> ok;
-    out.dir_ric = qlaw_detail::descent_direction(d, ok);
-    if (cfg_.coasting.enabled()) {
-      const qlaw_detail::Effectivity<T> e = effectivity(c, d);
-      const T cs = qlaw_detail::coast_switch(e, cfg_.coasting);
-      out.coast_switch = select(is_finite(cs), cs, T(1.0));
-    }
-    return out;
+    return command_with(s, cfg_.weights, cfg_.coasting.eta_abs, cfg_.coasting.eta_rel);
+  }
+  /// The same with per-lane weights and thresholds (GuidedSystem::set_law_lane): bit for bit the
+  /// command of a law configured with lane l's values, on every lane.
+  template <class T>
+  GuidanceCommand<T> command(const CartesianState<T>& s, const T& /*mass_kg*/, const T& /*accel_km_s2*/,
+                             const qlaw_detail::QLawLane<T>& lp) const {
+    return command_with(s, lp.weights, lp.eta_abs, lp.eta_rel);
   }
 
   /// The thrust direction of command() alone (bit for bit the same), without the effectivity
@@ -127,10 +122,43 @@ class QLaw {
   /// stage.
   template <class T>
   Vec3<T> direction(const CartesianState<T>& s, const T& /*mass_kg*/, const T& /*accel_km_s2*/) const {
-    const QLawElements<T> oe = elements(s);
-    const Parts<T> c = parts(oe, value(oe));
-    mask_t<T> ok;
-    return qlaw_detail::descent_direction(d_at(c, oe.cos_l, oe.sin_l), ok);
+    return direction_with(s, cfg_.weights);
+  }
+  template <class T>
+  Vec3<T> direction(const CartesianState<T>& s, const T& /*mass_kg*/, const T& /*accel_km_s2*/,
+                    const qlaw_detail::QLawLane<T>& lp) const {
+    return direction_with(s, lp.weights);
+  }
+
+  // ---- per-lane parameters (the weights and coasting thresholds of many cases on one pack) ----
+
+  /// This law's weights and thresholds on every lane.
+  template <class T>
+  qlaw_detail::QLawLane<T> lane_params() const {
+    qlaw_detail::QLawLane<T> lp;
+    for (int i = 0; i < 5; ++i) lp.weights[static_cast<std::size_t>(i)] = T(cfg_.weights[static_cast<std::size_t>(i)]);
+    lp.eta_abs = T(cfg_.coasting.eta_abs);
+    lp.eta_rel = T(cfg_.coasting.eta_rel);
+    return lp;
+  }
+  /// Sets lane l of `lp` to the weights and thresholds of `other`, which must differ from this law
+  /// in those values only (InputError otherwise, naming the field): the other settings, the
+  /// target and which elements and tests are on are this law's for the whole pack.
+  template <class T>
+  void set_lane_params(qlaw_detail::QLawLane<T>& lp, int l, const QLaw& other) const {
+    const QLawConfig& o = other.cfg_;
+    qlaw_detail::check_lane_structure("QLaw lane", cfg_.weights, cfg_.coasting, o.weights, o.coasting);
+    QLawConfig same = o;
+    same.weights = cfg_.weights;
+    same.coasting.eta_abs = cfg_.coasting.eta_abs;
+    same.coasting.eta_rel = cfg_.coasting.eta_rel;
+    if (!same_config(same, cfg_))
+      throw InputError("QLaw lane", "config", "differs",
+                       "lanes of one pack may differ in weights and coasting thresholds only (target, tolerances, "
+                       "shaping, mu and variant are the pack's)");
+    for (int i = 0; i < 5; ++i) set_lane(lp.weights[static_cast<std::size_t>(i)], l, o.weights[static_cast<std::size_t>(i)]);
+    set_lane(lp.eta_abs, l, o.coasting.eta_abs);
+    set_lane(lp.eta_rel, l, o.coasting.eta_rel);
   }
 
   template <class T>
@@ -184,6 +212,11 @@ class QLaw {
   /// Qn = Q F^2, its analytic gradient dQn/d(a, f, g, h, k) and the maximum rates per unit F.
   template <class T>
   qlaw_detail::QValue<T> value(const QLawElements<T>& oe) const {
+    return value(oe, cfg_.weights);
+  }
+  /// The same with the weights w (the configuration's or per lane).
+  template <class T, class W>
+  qlaw_detail::QValue<T> value(const QLawElements<T>& oe, const std::array<W, 5>& w) const {
     using std::array;
     const double mu = cfg_.mu_km3_s2;
     const MeeA<double>& t = cfg_.target;
@@ -244,7 +277,7 @@ class QLaw {
     const qlaw_detail::Penalty<T> pen = qlaw_detail::penalty(a * (1.0 - e), cfg_.shaping);
     const array<T, 5> dpen{pen.dfactor_drp * (1.0 - e), pen.dfactor_drp * (-a * de_df),
                            pen.dfactor_drp * (-a * de_dg), T(0.0), T(0.0)};
-    return qlaw_detail::assemble(delta, ddelta, x, dl, cfg_.weights, sa, pen.factor, dpen);
+    return qlaw_detail::assemble(delta, ddelta, x, dl, cfg_.weights, w, sa, pen.factor, dpen);
   }
 
   /// Q itself [s^2 for km, s units] at thrust acceleration accel_km_s2 > 0.
@@ -269,6 +302,41 @@ class QLaw {
   }
 
  private:
+  template <class T, class W, class U>
+  GuidanceCommand<T> command_with(const CartesianState<T>& s, const std::array<W, 5>& w, const U& thr_abs,
+                                  const U& thr_rel) const {
+    const QLawElements<T> oe = elements(s);
+    const qlaw_detail::QValue<T> qv = value(oe, w);
+    const Parts<T> c = parts(oe, qv);
+    const Vec3<T> d = d_at(c, oe.cos_l, oe.sin_l);
+    GuidanceCommand<T> out;
+    mask_t<T> ok;
+    out.dir_ric = qlaw_detail::descent_direction(d, ok);
+    if (cfg_.coasting.enabled()) {
+      const qlaw_detail::Effectivity<T> e = effectivity(c, d);
+      const T cs = qlaw_detail::coast_switch(e, cfg_.coasting, thr_abs, thr_rel);
+      out.coast_switch = select(is_finite(cs), cs, T(1.0));
+    }
+    return out;
+  }
+  template <class T, class W>
+  Vec3<T> direction_with(const CartesianState<T>& s, const std::array<W, 5>& w) const {
+    const QLawElements<T> oe = elements(s);
+    const Parts<T> c = parts(oe, value(oe, w));
+    mask_t<T> ok;
+    return qlaw_detail::descent_direction(d_at(c, oe.cos_l, oe.sin_l), ok);
+  }
+  static bool same_config(const QLawConfig& a, const QLawConfig& b) {
+    const auto eq5 = [](const std::array<double, 5>& x, const std::array<double, 5>& y) { return x == y; };
+    return a.mu_km3_s2 == b.mu_km3_s2 && a.target.a_km == b.target.a_km && a.target.f == b.target.f &&
+           a.target.g == b.target.g && a.target.h == b.target.h && a.target.k == b.target.k &&
+           eq5(a.weights, b.weights) && eq5(a.tolerances, b.tolerances) && a.shaping.m == b.shaping.m &&
+           a.shaping.n == b.shaping.n && a.shaping.r == b.shaping.r && a.shaping.b == b.shaping.b &&
+           a.shaping.k == b.shaping.k && a.shaping.w_p == b.shaping.w_p && a.shaping.rp_min_km == b.shaping.rp_min_km &&
+           a.coasting.eta_abs == b.coasting.eta_abs && a.coasting.eta_rel == b.coasting.eta_rel &&
+           a.coasting.samples == b.coasting.samples && a.convergence == b.convergence && a.exact_hk_max == b.exact_hk_max;
+  }
+
   /// Per-state constants of D(L): the gradient folded into the Gauss coefficients.
   template <class T>
   struct Parts {

@@ -123,19 +123,21 @@ struct QValue {
 ///   x_i and dlnx[i][z] = d ln x_i / d z,
 ///   S_a (term 0 only), pen = 1 + W_p P and dpen[z].
 /// dQ/dz = dpen_z sum + pen sum_i W_i (dS_i/dz q_i^2 + 2 S_i q_i (ddelta_iz / x_i - q_i dlnx_iz)),
-/// q_i = delta_i / x_i. Terms with W_i == 0 are skipped (a configuration value, not a lane value).
-template <class T>
+/// q_i = delta_i / x_i. Terms with on[i] == 0 (the configuration's W_i: which elements are
+/// targeted, never a lane value) are skipped; the weights w are the configuration's (W = double) or
+/// per lane (W = T, QLawLane): the same arithmetic either way.
+template <class T, class W>
 inline QValue<T> assemble(const std::array<T, 5>& delta, const std::array<T, 5>& ddelta,
                           const std::array<T, 5>& x, const std::array<std::array<T, 5>, 5>& dlnx,
-                          const std::array<double, 5>& w, const ScaleA<T>& sa, const T& pen,
-                          const std::array<T, 5>& dpen) {
+                          const std::array<double, 5>& on, const std::array<W, 5>& w, const ScaleA<T>& sa,
+                          const T& pen, const std::array<T, 5>& dpen) {
   QValue<T> out;
   out.xx = x;
   T sum = T(0.0);
   std::array<T, 5> dsum;
   dsum.fill(T(0.0));
   for (int i = 0; i < 5; ++i) {
-    if (w[i] == 0.0) continue;
+    if (on[i] == 0.0) continue;
     const T q = delta[i] / x[i];
     const T s = i == 0 ? sa.s : T(1.0);
     const T wsq = w[i] * s * q;
@@ -186,15 +188,51 @@ inline Effectivity<T> effectivity(const T& cur, const T& best, const T& worst) {
   return {ea, er};
 }
 
-/// The coasting switch: min(eta_abs - thr_abs, eta_rel - thr_rel) over the enabled tests, 1 when
-/// none is enabled. Continuous because both effectivities are.
+/// The coasting switch: min(eta_abs - thr_abs, eta_rel - thr_rel) over the tests enabled in the
+/// configuration c, 1 when none is. Thresholds: c's (U = double) or per lane (U = T). Continuous
+/// because both effectivities are.
+template <class T, class U>
+inline T coast_switch(const Effectivity<T>& e, const QLawCoasting& c, const U& thr_abs, const U& thr_rel) {
+  const bool a = c.eta_abs > 0.0, r = c.eta_rel > 0.0;
+  if (a && r) return lm::min(e.eta_abs - thr_abs, e.eta_rel - thr_rel);
+  if (a) return e.eta_abs - thr_abs;
+  if (r) return e.eta_rel - thr_rel;
+  return T(1.0);
+}
 template <class T>
 inline T coast_switch(const Effectivity<T>& e, const QLawCoasting& c) {
-  const bool a = c.eta_abs > 0.0, r = c.eta_rel > 0.0;
-  if (a && r) return lm::min(e.eta_abs - c.eta_abs, e.eta_rel - c.eta_rel);
-  if (a) return e.eta_abs - c.eta_abs;
-  if (r) return e.eta_rel - c.eta_rel;
-  return T(1.0);
+  return coast_switch(e, c, c.eta_abs, c.eta_rel);
+}
+
+/// The Q-law parameters that may differ between the lanes of one SIMD pack (GuidedSystem::
+/// set_law_lane): the weights and the coasting thresholds. Which elements are targeted (W > 0)
+/// and which thresholds are enabled stay the configuration's (check_lane_structure).
+template <class T>
+struct QLawLane {
+  std::array<T, 5> weights;
+  T eta_abs, eta_rel;
+};
+
+/// Throws InputError unless `lane` targets the same elements (W > 0) and enables the same
+/// coasting tests as `proto`: a lane varies the values, not the structure of the law.
+inline void check_lane_structure(const std::string& where, const std::array<double, 5>& proto_w,
+                                 const QLawCoasting& proto_c, const std::array<double, 5>& lane_w,
+                                 const QLawCoasting& lane_c) {
+  static const char* const wname[5] = {"weights[a]", "weights[f]", "weights[g]", "weights[h]", "weights[k]"};
+  for (int i = 0; i < 5; ++i)
+    if ((proto_w[i] > 0.0) != (lane_w[i] > 0.0))
+      throw InputError(where, wname[i], to_text(lane_w[i]),
+                       proto_w[i] > 0.0 ? "must be > 0 like the pack's law (lanes vary weights, not targets)"
+                                        : "must be 0 like the pack's law (lanes vary weights, not targets)");
+  if ((proto_c.eta_abs > 0.0) != (lane_c.eta_abs > 0.0))
+    throw InputError(where, "coasting.eta_abs", to_text(lane_c.eta_abs),
+                     "must be on (> 0) or off (<= 0) as in the pack's law");
+  if ((proto_c.eta_rel > 0.0) != (lane_c.eta_rel > 0.0))
+    throw InputError(where, "coasting.eta_rel", to_text(lane_c.eta_rel),
+                     "must be on (> 0) or off (<= 0) as in the pack's law");
+  if (proto_c.samples != lane_c.samples)
+    throw InputError(where, "coasting.samples", std::to_string(lane_c.samples),
+                     "must equal the pack's law's " + std::to_string(proto_c.samples));
 }
 
 /// Unit thrust direction -D / |D| (scaled first, so that no square can overflow), (0, 1, 0) where

@@ -172,7 +172,7 @@ class QLawKeplerian {
     const qlaw_detail::Penalty<T> pen = qlaw_detail::penalty(oe.a_km * (1.0 - oe.e), cfg_.shaping);
     const std::array<T, 5> dpen{pen.dfactor_drp * (1.0 - oe.e), pen.dfactor_drp * (-oe.a_km),
                                 T(0.0), T(0.0), T(0.0)};
-    return qlaw_detail::assemble(delta, ddelta, r.x, r.dl, cfg_.weights, sa, pen.factor, dpen);
+    return qlaw_detail::assemble(delta, ddelta, r.x, r.dl, cfg_.weights, cfg_.weights, sa, pen.factor, dpen);
   }
 
   template <class T>

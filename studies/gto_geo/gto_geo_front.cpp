@@ -34,11 +34,10 @@ QLawConfig qlaw_config(std::span<const double> x) {
   return gto_geo::qlaw_config({x[0], x[1], x[1], x[2], x[2]}, x[4], x[3]);
 }
 
-DagParams dag_params(std::span<const double> x) { return gto_geo::dag_params(x[0], x[1], x[2], x[3]); }
-
-template <class Law>
-GuidedSystem<double, Law, Formulation::mee> system_of(const Law& law) {
-  return gto_geo::system<double, Law, Formulation::mee>(law);
+DagParams dag_params(std::span<const double> x) {
+  DagParams p = gto_geo::dag_params(x[0], x[1], x[2], x[3]);
+  p.blend = DagBlend::efficiency_weighted;
+  return p;
 }
 
 struct Transfer {
@@ -80,8 +79,24 @@ void verify_adaptive(std::vector<Transfer*>& ts, LawOf&& law_of, int threads) {
   }
 }
 
-/// Flies the decision vectors xs (k x dim, back to back) in one batch-engine call; law_of(x) makes
-/// each case's law, which the loader installs in the case's (scalar) lane.
+/// Whether `other` can fly on a SIMD lane of a pack whose law is `proto` (GuidedSystem::
+/// set_law_lane: the same targets and switches on, other weights and thresholds).
+template <class Law>
+bool shares_pack(const Law& proto, const Law& other) {
+  try {
+    auto lp = proto.template lane_params<double>();
+    proto.set_lane_params(lp, 0, other);
+    return true;
+  } catch (const InputError&) {
+    return false;
+  }
+}
+
+/// Flies the decision vectors xs (k x dim, back to back); law_of(x) makes each case's law. Cases
+/// whose laws can share a SIMD pack (shares_pack: e.g. all with coasting thresholds on) fly in one
+/// batch-engine call on packs of lotus::dvec, each lane with its own law parameters
+/// (set_law_lane); the groups fly one after another. A lane's flight is bit for bit that of the
+/// same law flown alone (tests/core/test_held_engine.cpp), so the grouping changes no result.
 template <class Law, class LawOf>
 std::vector<Transfer> fly_all(std::span<const double> xs, std::size_t dim, LawOf&& law_of, const ode::Settings& st,
                               int threads) {
@@ -89,16 +104,26 @@ std::vector<Transfer> fly_all(std::span<const double> xs, std::size_t dim, LawOf
   std::vector<Law> laws;
   laws.reserve(n);
   for (std::size_t k = 0; k < n; ++k) laws.push_back(law_of(xs.subspan(k * dim, dim)));
-  const auto proto = system_of<Law>(laws.empty() ? law_of(xs.subspan(0, dim)) : laws[0]);
-  const auto y0 = proto.initial_state(keplerian_to_cartesian(kGto0, 1.0), 1.0);
-  std::vector<batch::CaseResult<7>> out;
-  batch::run<ode::HeldLongitude<ode::Rk4>>(
-      n, proto,
-      [&](GuidedSystem<double, Law, Formulation::mee>& sys, int, std::size_t k) {
-        sys.law = laws[k];
-        return batch::CaseStart<7>{0.0, y0, kTimeLimitTU, 0.0};
-      },
-      st, out, {threads, 1});
+  std::vector<std::vector<std::size_t>> groups;
+  for (std::size_t k = 0; k < n; ++k) {
+    auto g = std::find_if(groups.begin(), groups.end(), [&](const auto& gr) { return shares_pack(laws[gr[0]], laws[k]); });
+    if (g == groups.end()) groups.push_back({k});
+    else g->push_back(k);
+  }
+  std::vector<batch::CaseResult<7>> out(n);
+  for (const auto& gr : groups) {
+    const auto proto = gto_geo::system<dvec, Law, Formulation::mee>(laws[gr[0]]);
+    const auto y0 = proto.initial_state(keplerian_to_cartesian(kGto0, 1.0), 1.0);
+    std::vector<batch::CaseResult<7>> part;
+    batch::run<ode::HeldLongitude<ode::Rk4>>(
+        gr.size(), proto,
+        [&](GuidedSystem<dvec, Law, Formulation::mee>& sys, int l, std::size_t k) {
+          sys.set_law_lane(l, laws[gr[k]]);
+          return batch::CaseStart<7>{0.0, y0, kTimeLimitTU, 0.0};
+        },
+        st, part, {threads, 0});
+    for (std::size_t k = 0; k < gr.size(); ++k) out[gr[k]] = std::move(part[k]);
+  }
   std::vector<Transfer> res(n);
   for (std::size_t k = 0; k < n; ++k) {
     res[k].x.assign(xs.begin() + static_cast<std::ptrdiff_t>(k * dim), xs.begin() + static_cast<std::ptrdiff_t>((k + 1) * dim));

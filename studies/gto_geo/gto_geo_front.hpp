@@ -10,7 +10,9 @@
 //
 // Flight: the held-control scheme (core/integrators/held_engine.hpp; --step-deg segments,
 // direction held, switches located), through the batch engine with one case per decision vector
-// (scalar lanes: each case carries its own law), results by index: the same for any thread count.
+// on SIMD lanes, each lane with its own weights and thresholds (GuidedSystem::set_law_lane; cases
+// whose thresholds are switched off fly in their own batch call), results by index: the same for
+// any thread count, and bit for bit those of each law flown alone.
 //
 // Decision variables (box):
 //   Q-law: W_a in [0.5, 6]; W_e = W_f = W_g in [0.2, 3]; W_i = W_h = W_k in [0.2, 3]; the relative

@@ -288,6 +288,78 @@ TEST(HeldEngine, SimdLanesAndBatchEqualScalarRunsWhateverThreadsAndOrder) {
   }
 }
 
+TEST(HeldEngine, PerLaneLawParametersEqualScalarFlightsOfEachLaw) {
+  // Many weight sets on one SIMD pack (GuidedSystem::set_law_lane): each lane's flight must be,
+  // bit for bit, the flight of a scalar system whose law has that lane's weights, thresholds (and
+  // for the DAG initial elements) - lanes are independent (batch-engine issue). Q-law: four weight
+  // sets and coasting thresholds; DAG: four weight sets, thresholds and starts. Full transfers
+  // (to convergence) on the 2.5 deg held scheme, through the batch engine on 2 threads.
+  const ode::Settings st = held(2.5);
+  auto qcfg = [](int k) {
+    QLawConfig c = gto_geo_config();
+    c.weights = {3.0 - 0.4 * k, 1.0 + 0.3 * k, 1.0, 1.0 + 0.2 * k, 1.0};
+    c.coasting.eta_abs = 0.2 + 0.05 * k;
+    c.coasting.eta_rel = 0.3 - 0.05 * k;
+    return c;
+  };
+  auto dparams = [](int k) {
+    DagParams p;
+    p.mu_km3_s2 = 1.0;
+    p.initial = kGto0;
+    p.initial.a_km = kGto0.a_km * (1.0 + 0.05 * k);  // a different start of the adaptive ratios
+    p.blend = DagBlend::efficiency_weighted;
+    p.a_km = dag_target(1.0, 1e-3, 1.0 + 0.5 * k, 0.05 * k);
+    p.e = dag_target(0.0, 1e-3, 1.0, 0.05 * k);
+    p.i_rad = dag_target(0.0, 1e-3, 2.0 - 0.3 * k, 0.02 + 0.05 * k);
+    return p;
+  };
+  const std::size_t n = 8;
+  const auto y0 = gto_geo_system<double>(QLaw(gto_geo_config())).initial_state(keplerian_to_cartesian(kGto0, 1.0), 1.0);
+  auto check = [&](auto proto_law, auto make_law, const char* name) {
+    using Law = decltype(proto_law);
+    auto proto = gto_geo_system<dvec>(proto_law);
+    std::vector<batch::CaseResult<7>> out;
+    batch::run<ode::HeldLongitude<ode::Rk4>>(
+        n, proto,
+        [&](GuidedSystem<dvec, Law, Formulation::mee>& sys, int l, std::size_t k) {
+          sys.set_law_lane(l, make_law(int(k % 4)));
+          return batch::CaseStart<7>{0.0, y0, 400.0, 0.0};
+        },
+        st, out, {2, 0});
+    for (std::size_t k = 0; k < n; ++k) {
+      auto sys = gto_geo_system<double>(make_law(int(k % 4)));
+      ode::HeldEngine<ode::Rk4, decltype(sys), double> eng(sys, st);
+      eng.start(0.0, y0, 400.0);
+      eng.run();
+      std::printf("%s lane set %zu: %s at %.4f TU, mass %.5f\n", name, k % 4, std::string(to_string(out[k].outcome)).c_str(),
+                  out[k].t_s, out[k].y[6]);
+      EXPECT_EQ(out[k].outcome, Outcome::converged) << name << " " << k;
+      EXPECT_EQ(out[k].outcome, eng.outcome()) << name << " " << k;
+      EXPECT_EQ(out[k].steps, eng.steps()) << name << " " << k;
+      EXPECT_EQ(out[k].t_s, eng.t()) << name << " " << k;
+      for (int q = 0; q < 7; ++q) EXPECT_EQ(out[k].y[q], eng.y()[q]) << name << " " << k << " " << q;
+    }
+  };
+  check(QLaw(gto_geo_config()), [&](int k) { return QLaw(qcfg(k)); }, "Q-law");
+  check(Dag(dparams(1)), [&](int k) { return Dag(dparams(k)); }, "DAG");
+
+  // A lane may vary values, not what the law targets or how it is set up: InputError naming it.
+  auto qs = gto_geo_system<dvec>(QLaw(gto_geo_config()));
+  QLawConfig free_f = gto_geo_config();
+  free_f.weights[1] = 0.0;
+  EXPECT_THROW(qs.set_law_lane(1, QLaw(free_f)), InputError);
+  QLawConfig other_target = gto_geo_config();
+  other_target.target.a_km = 1.1;
+  EXPECT_THROW(qs.set_law_lane(1, QLaw(other_target)), InputError);
+  auto ds = gto_geo_system<dvec>(Dag(dparams(1)));
+  DagParams no_thresholds = dparams(1);
+  no_thresholds.a_km.eta_min = no_thresholds.e.eta_min = no_thresholds.i_rad.eta_min = 0.0;
+  EXPECT_THROW(ds.set_law_lane(0, Dag(no_thresholds)), InputError);
+  DagParams other_tol = dparams(1);
+  other_tol.e.tol = 2e-3;
+  EXPECT_THROW(ds.set_law_lane(0, Dag(other_tol)), InputError);
+}
+
 TEST(HeldEngine, NonFiniteLaneEndsAndDisturbsNoOther) {
   // A lane whose thrust is NaN ends with Outcome::non_finite at its last good state (here its
   // start: the first segment is already NaN); the other lanes fly exactly as alone.
