@@ -209,6 +209,43 @@ TEST(HeldEngine, DagGtoToGeoCase10) {
   EXPECT_LT(eng.t(), 105 * 86400.0);
 }
 
+TEST(HeldEngine, DagGtoGeoBenchmarkSettingConvergesAtEveryThrustLevel) {
+  // The DAG benchmark of results/bench (the gto-geo-qlaw problem, targets a = 1, e = 0, i = 0
+  // within 1e-3, unit weights, no coasting, efficiency-weighted blend, 2.5 deg held segments) at
+  // 16 thrust levels over +-10 %. Checks: every case converges within 400 TU; the final osculating
+  // elements, recomputed here by cartesian_to_keplerian (Vallado Algorithm 9), are within the
+  // tolerances (1e-3, with 1e-12 for rounding); without coasting the thrust never stops, so the
+  // propellant is exactly mdot x time of flight (closed form; 1e-12 relative for the sum of
+  // segment masses).
+  DagParams p;
+  p.mu_km3_s2 = 1.0;
+  p.initial = kGto0;
+  p.blend = DagBlend::efficiency_weighted;
+  p.a_km = dag_target(1.0, 1e-3);
+  p.e = dag_target(0.0, 1e-3);
+  p.i_rad = dag_target(0.0, 1e-3);
+  const ode::Settings st = held(2.5);
+  double worst = 0.0, tof_sum = 0.0;
+  for (int k = 0; k < 16; ++k) {
+    auto sys = gto_geo_system<double>(Dag(p));
+    sys.thrust_n = 14.9 * (1.0 + 0.1 * (2.0 * k / 15.0 - 1.0));
+    ode::HeldEngine<ode::Rk4, decltype(sys), double> eng(sys, st);
+    eng.start(0.0, sys.initial_state(keplerian_to_cartesian(kGto0, 1.0), 1.0), 400.0);
+    eng.run();
+    ASSERT_EQ(eng.outcome(), Outcome::converged) << "thrust level " << k;
+    const Keplerian<double> kf = cartesian_to_keplerian(sys.cartesian(eng.y()), 1.0);
+    EXPECT_LE(std::abs(kf.a_km - 1.0), 1e-3 + 1e-12) << k;
+    EXPECT_LE(kf.e, 1e-3 + 1e-12) << k;
+    EXPECT_LE(kf.i, 1e-3 + 1e-12) << k;
+    const double expected = 0.0031 * eng.t();
+    worst = std::max(worst, std::abs((1.0 - eng.y()[6]) / expected - 1.0));
+    tof_sum += eng.t();
+  }
+  std::printf("DAG benchmark setting, 16 thrust levels: all converged, mean %.2f TU; propellant vs mdot x tof: %.1e\n",
+              tof_sum / 16.0, worst);
+  EXPECT_LT(worst, 1e-12);
+}
+
 TEST(HeldEngine, TangentialSpiralMatchesEdelbaum) {
   // Tangential thrust from a circle (REFERENCES case 10's spacecraft, 24396 -> 42164 km): the
   // delta-v of the spiral is v0 - v1 (Edelbaum's coplanar value) within 1 %, never below it
