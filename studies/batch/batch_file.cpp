@@ -5,18 +5,13 @@
 #include <toml++/toml.h>
 
 #include <algorithm>
-#include <cerrno>
-#include <charconv>
 #include <cmath>
 #include <cstring>
-#include <fstream>
-#include <functional>
-#include <sstream>
 
 #include "core/constants/constants.hpp"
 #include "core/time/time.hpp"
 #include "studies/forces/presets.hpp"
-#include "studies/scenario/toml_text.hpp"
+#include "studies/scenario/toml_reader.hpp"
 
 namespace lotus::studies {
 
@@ -33,21 +28,11 @@ std::string_view to_string(BatchScheme scheme) { return scheme == BatchScheme::h
 
 namespace {
 
-using toml_text::Keys;
-using Check = std::function<bool(double)>;
-constexpr std::nullopt_t required = std::nullopt;
-
-using toml_text::contains;
-using toml_text::line_text;
+using namespace toml_reader;
 using toml_text::join;
 using toml_text::number_text;
 using toml_text::text_of;
 using toml_text::type_name;
-
-std::string line_note(const toml::node* n) {
-  const int line = n ? static_cast<int>(n->source().begin.line) : 0;
-  return line > 0 ? " (line " + std::to_string(line) + ")" : "";
-}
 
 // ---- the keys each table takes ----------------------------------------------------------------
 
@@ -104,178 +89,22 @@ std::vector<Schema> case_schema(bool with_name) {
 }
 
 /// Throws InputError for a key the schema does not know (a typo) or a value where a table belongs.
-void check_keys(const toml::table& t, const std::vector<Schema>& schema, const std::string& path,
-                const std::string& owner, const std::string& file, const std::string& note) {
+/// `t` is one table without defaults ([defaults] is checked as a table of its own). Depth first in
+/// the document's order: of several mistakes, the one named is the first met, as it always was.
+void check_keys(Table t, const std::vector<Schema>& schema, const std::string& owner) {
   Keys names;
   for (const auto& s : schema) names.push_back(s.key);
-  for (auto&& [k, v] : t) {
+  t.takes(names, owner);
+  for (auto&& [k, v] : *t.own()) {
     const std::string key(k.str());
-    const std::string field = path + "." + key;
-    const auto it = std::find_if(schema.begin(), schema.end(), [&](const Schema& s) { return s.key == key; });
-    if (it == schema.end())
-      throw InputError(file, field, text_of(v), "not a key of " + owner + ", which takes: " + join(names) + note + line_note(&v));
-    if (it->is_table()) {
-      if (!v.is_table())
-        throw InputError(file, field, text_of(v),
-                         "must be a table (" + key + " = { ... } or [" + owner + "." + key + "]), not " + type_name(v) +
-                             note + line_note(&v));
-      check_keys(*v.as_table(), it->sub, field, owner + "." + key, file, note);
-    }
+    t.check_key(key);
+    const Schema& s = *std::find_if(schema.begin(), schema.end(), [&](const Schema& x) { return x.key == key; });
+    if (!s.is_table()) continue;
+    if (!v.is_table())
+      t.fail(key, "must be a table (" + key + " = { ... } or [" + owner + "." + key + "]), not " + type_name(v));
+    check_keys(t.sub(key), s.sub, owner + "." + key);
   }
 }
-
-// ---- one table of a case: its own entries over the defaults' ----------------------------------
-
-const Check any_value = [](double) { return true; };
-const Check positive = [](double v) { return v > 0.0; };
-const Check non_negative = [](double v) { return v >= 0.0; };
-const char* const kPositive = "must be a finite number > 0";
-const char* const kNonNegative = "must be a finite number >= 0";
-const char* const kFinite = "must be a finite number";
-
-class Layer {
- public:
-  Layer(const toml::table* own, std::string own_path, const toml::table* dflt, std::string dflt_path,
-        const std::string& file, const std::string& note)
-      : own_(own), dflt_(dflt), own_path_(std::move(own_path)), dflt_path_(std::move(dflt_path)), file_(file), note_(note) {}
-
-  /// Where the case's own table has any of `triggers`, the defaults' `hidden` keys are not used
-  /// (one initial-state form, one forces model, one mass-flow form: a case that gives its own
-  /// replaces the defaults' whole choice rather than adding to it).
-  void hide_defaults_if_own_has(const Keys& triggers, const Keys& hidden) {
-    if (!own_) return;
-    for (const auto& k : triggers)
-      if (own_->get(k)) {
-        hidden_.insert(hidden_.end(), hidden.begin(), hidden.end());
-        return;
-      }
-  }
-
-  bool present() const { return own_ != nullptr || dflt_ != nullptr; }
-  /// The TOML path of this table itself (the case's, or the defaults' where only they have it).
-  std::string self_field() const { return !own_ && dflt_ ? dflt_path_ : own_path_; }
-  /// An error about the table as a whole (a combination of its values).
-  [[noreturn]] void fail_table(const std::string& field, const std::string& value, const std::string& valid) const {
-    throw InputError(file_, self_field() + "." + field, value, valid + note_);
-  }
-  const std::string& file() const { return file_; }
-  const std::string& note() const { return note_; }
-
-  const toml::node* get(std::string_view key) const {
-    if (own_)
-      if (const toml::node* n = own_->get(key)) return n;
-    if (dflt_ && !contains(hidden_, key)) return dflt_->get(key);
-    return nullptr;
-  }
-  bool has(std::string_view key) const { return get(key) != nullptr; }
-  /// The TOML path of `key`: the case's, or the defaults' where the value came from there.
-  std::string field(std::string_view key) const {
-    const bool from_defaults = !(own_ && own_->get(key)) && dflt_ && !contains(hidden_, key) && dflt_->get(key);
-    return (from_defaults ? dflt_path_ : own_path_) + "." + std::string(key);
-  }
-
-  [[noreturn]] void fail(std::string_view key, const std::string& valid) const {
-    const toml::node* n = get(key);
-    throw InputError(file_, field(key), n ? text_of(*n) : "missing", (n ? valid : "required; " + valid) + note_ + line_note(n));
-  }
-
-  double number(std::string_view key, std::optional<double> fallback, const Check& ok, const std::string& valid) const {
-    const toml::node* n = get(key);
-    if (!n) {
-      if (fallback) return *fallback;
-      fail(key, valid);
-    }
-    double v = 0.0;
-    if (const auto* f = n->as_floating_point())
-      v = f->get();
-    else if (const auto* i = n->as_integer())
-      v = static_cast<double>(i->get());
-    else
-      fail(key, "must be a number, not " + type_name(*n) + "; " + valid);
-    if (!std::isfinite(v) || !ok(v)) fail(key, valid);
-    return v;
-  }
-
-  long integer(std::string_view key, long fallback, long lo, long hi) const {
-    const toml::node* n = get(key);
-    if (!n) return fallback;
-    const std::string valid = "must be an integer " + std::to_string(lo) + ".." + std::to_string(hi);
-    const auto* i = n->as_integer();
-    if (!i) fail(key, valid + ", not " + type_name(*n));
-    if (i->get() < lo || i->get() > hi) fail(key, valid);
-    return static_cast<long>(i->get());
-  }
-
-  bool boolean(std::string_view key, bool fallback) const {
-    const toml::node* n = get(key);
-    if (!n) return fallback;
-    const auto* b = n->as_boolean();
-    if (!b) fail(key, "must be true or false, not " + type_name(*n));
-    return b->get();
-  }
-
-  std::string string(std::string_view key, std::optional<std::string> fallback, const std::string& valid) const {
-    const toml::node* n = get(key);
-    if (!n) {
-      if (fallback) return *fallback;
-      fail(key, valid);
-    }
-    const auto* s = n->as_string();
-    if (!s) fail(key, "must be a string, not " + type_name(*n) + "; " + valid);
-    return s->get();
-  }
-
-  std::string choice(std::string_view key, std::optional<std::string> fallback, const Keys& choices) const {
-    const std::string valid = "must be one of: " + join(choices, " | ");
-    const std::string s = string(key, fallback, valid);
-    if (!contains(choices, s)) fail(key, valid);
-    return s;
-  }
-
-  std::vector<double> numbers(std::string_view key, std::size_t count, const std::string& valid) const {
-    const toml::node* n = get(key);
-    if (!n) fail(key, valid);
-    const auto* a = n->as_array();
-    if (!a) fail(key, "must be an array of numbers, not " + type_name(*n) + "; " + valid);
-    std::vector<double> out;
-    for (const auto& e : *a) {
-      if (const auto* f = e.as_floating_point())
-        out.push_back(f->get());
-      else if (const auto* i = e.as_integer())
-        out.push_back(static_cast<double>(i->get()));
-      else
-        fail(key, "must be an array of numbers; " + valid);
-      if (!std::isfinite(out.back())) fail(key, valid);
-    }
-    if (out.size() != count) fail(key, valid);
-    return out;
-  }
-
-  /// The sub-table `key` of both layers (either may be absent; check_keys made sure that what is
-  /// there is a table).
-  Layer sub(std::string_view key) const {
-    auto tab = [&](const toml::table* t, bool use) -> const toml::table* {
-      if (!t || !use) return nullptr;
-      const toml::node* n = t->get(key);
-      return n ? n->as_table() : nullptr;
-    };
-    return Layer(tab(own_, true), own_path_ + "." + std::string(key), tab(dflt_, !contains(hidden_, key)),
-                 dflt_path_ + "." + std::string(key), file_, note_);
-  }
-
-  /// Throws for the table `key` being absent from both layers.
-  void require_table(std::string_view key, const std::string& valid) const {
-    if (!sub(key).present()) fail(key, valid);
-  }
-
- private:
-  const toml::table* own_;
-  const toml::table* dflt_;
-  std::string own_path_, dflt_path_;
-  const std::string& file_;
-  std::string note_;
-  Keys hidden_;
-};
 
 bool valid_name(const std::string& s) {
   if (s.empty() || s.size() > 100 || s[0] == '.') return false;
@@ -295,9 +124,9 @@ struct ReferenceRequest {
 
 // ---- the parts of a case --------------------------------------------------------------------
 
-void read_forces(const Layer& top, BatchCaseSpec& c) {
+void read_forces(const Table& top, BatchCaseSpec& c) {
   top.require_table("forces", "must be a table: forces = { preset = \"j2\" } or forces = { mu_km3_s2 = 1.0 }");
-  Layer f = top.sub("forces");
+  Table f = top.sub("forces");
   f.hide_defaults_if_own_has({"preset", "mu_km3_s2"}, {"preset", "mu_km3_s2", "re_km", "hpop_degree"});
   const bool has_preset = f.has("preset"), has_mu = f.has("mu_km3_s2");
   if (has_preset && has_mu) f.fail("mu_km3_s2", "give either preset or mu_km3_s2 (a pure point mass), not both");
@@ -319,7 +148,7 @@ void read_forces(const Layer& top, BatchCaseSpec& c) {
   const int degree = static_cast<int>(f.integer("hpop_degree", 70, 2, 180));
   if ((preset == "medium" || preset == "hpop") && c.epoch_utc.empty())
     f.fail("preset", "the " + preset + " preset needs the case's epoch_utc (Earth orientation, Sun, Moon, space weather)");
-  const Layer sc = top.sub("spacecraft");
+  const Table sc = top.sub("spacecraft");
   BodyProperties body;
   body.cd = sc.number("cd", body.cd, positive, kPositive);
   body.drag_area_m2 = sc.number("drag_area_m2", body.drag_area_m2, non_negative, kNonNegative);
@@ -336,7 +165,7 @@ void read_forces(const Layer& top, BatchCaseSpec& c) {
 }
 
 /// The initial state; needs the forces (mu, the body's radius).
-void read_state(const Layer& top, BatchCaseSpec& c) {
+void read_state(const Table& top, BatchCaseSpec& c) {
   std::vector<std::string> given;
   for (const auto& k : kStateForms)
     if (top.has(k)) given.push_back(k);
@@ -350,7 +179,7 @@ void read_state(const Layer& top, BatchCaseSpec& c) {
   const double mu = c.mu_km3_s2(), re = c.forces.gravity.model.re_km;
   const std::string re_text = number_text(re);
   if (form == "keplerian") {
-    const Layer k = top.sub("keplerian");
+    const Table k = top.sub("keplerian");
     Keplerian<double> el;
     el.a_km = k.number("a_km", required, positive, kPositive);
     el.e = k.number("e", required, [](double e) { return e >= 0.0 && e < 1.0; }, "must be a number in [0, 1) (an ellipse)");
@@ -365,7 +194,7 @@ void read_state(const Layer& top, BatchCaseSpec& c) {
     c.elements = el;
     c.state = keplerian_to_cartesian(el, mu);
   } else if (form == "mee") {
-    const Layer k = top.sub("mee");
+    const Table k = top.sub("mee");
     ModifiedEquinoctial<double> m;
     m.p_km = k.number("p_km", required, positive, kPositive);
     m.f = k.number("f", 0.0, any_value, kFinite);
@@ -381,7 +210,9 @@ void read_state(const Layer& top, BatchCaseSpec& c) {
     c.state = mee_to_cartesian(m, mu);
     c.elements = mee_to_keplerian(m);
   } else {
-    const std::vector<double> v = top.numbers(form, 6, "must be an array of 6 finite numbers [x, y, z (km), vx, vy, vz (km/s)]");
+    const std::string valid = "must be an array of 6 finite numbers [x, y, z (km), vx, vy, vz (km/s)]";
+    const std::vector<double> v = top.numbers(form, valid, finite);
+    if (v.size() != 6) top.fail(form, valid);
     c.state = {{v[0], v[1], v[2]}, {v[3], v[4], v[5]}};
     try {
       validate_state("state", c.state);
@@ -396,9 +227,9 @@ void read_state(const Layer& top, BatchCaseSpec& c) {
   }
 }
 
-void read_spacecraft(const Layer& top, BatchCaseSpec& c, bool thrusting) {
+void read_spacecraft(const Table& top, BatchCaseSpec& c, bool thrusting) {
   top.require_table("spacecraft", "must be a table: spacecraft = { mass_kg = ..., dry_mass_kg = ... }");
-  const Layer s = top.sub("spacecraft");
+  const Table s = top.sub("spacecraft");
   c.mass_kg = s.number("mass_kg", required, positive, kPositive);
   const std::string m = number_text(c.mass_kg);
   if (thrusting)
@@ -409,9 +240,9 @@ void read_spacecraft(const Layer& top, BatchCaseSpec& c, bool thrusting) {
                              "must be a number >= 0 and < mass_kg = " + m);
 }
 
-void read_thruster(const Layer& top, BatchCaseSpec& c) {
+void read_thruster(const Table& top, BatchCaseSpec& c) {
   top.require_table("thruster", "must be a table: thruster = { thrust_n = ..., isp_s = ... } (the law thrusts)");
-  Layer t = top.sub("thruster");
+  Table t = top.sub("thruster");
   t.hide_defaults_if_own_has({"isp_s", "mdot_kg_s"}, {"isp_s", "mdot_kg_s"});
   c.thrust_n = t.number("thrust_n", required, positive, kPositive);
   if (t.has("isp_s") && t.has("mdot_kg_s")) t.fail("mdot_kg_s", "give either isp_s or mdot_kg_s, not both");
@@ -425,13 +256,13 @@ void read_thruster(const Layer& top, BatchCaseSpec& c) {
   }
 }
 
-void read_qlaw(const Layer& top, BatchCaseSpec& c) {
+void read_qlaw(const Table& top, BatchCaseSpec& c) {
   top.require_table("qlaw", "must be a table with at least target = { a_km = ... } (law = \"qlaw\")");
-  const Layer q = top.sub("qlaw");
+  const Table q = top.sub("qlaw");
   QLawConfig& cfg = c.qlaw;
   cfg.mu_km3_s2 = c.mu_km3_s2();
   q.require_table("target", "must be a table: target = { a_km = ..., f, g, h, k } (f..k default 0)");
-  const Layer t = q.sub("target");
+  const Table t = q.sub("target");
   cfg.target.a_km = t.number("a_km", required, positive, kPositive);
   cfg.target.f = t.number("f", 0.0, any_value, kFinite);
   cfg.target.g = t.number("g", 0.0, any_value, kFinite);
@@ -441,16 +272,16 @@ void read_qlaw(const Layer& top, BatchCaseSpec& c) {
     t.fail(t.has("f") ? "f" : "g", "f^2 + g^2 must be < 1 (the target must be an ellipse)");
   const char* const names[5] = {"a", "f", "g", "h", "k"};
   const char* const tol_names[5] = {"a_km", "f", "g", "h", "k"};
-  const Layer w = q.sub("weights");
+  const Table w = q.sub("weights");
   bool any = false;
   for (int j = 0; j < 5; ++j) {
     cfg.weights[j] = w.number(names[j], cfg.weights[j], non_negative, std::string(kNonNegative) + " (0: element free)");
     any = any || cfg.weights[j] > 0.0;
   }
   if (!any) q.fail_table("weights", "all 0", "at least one weight must be > 0");
-  const Layer tol = q.sub("tolerances");
+  const Table tol = q.sub("tolerances");
   for (int j = 0; j < 5; ++j) cfg.tolerances[j] = tol.number(tol_names[j], cfg.tolerances[j], positive, kPositive);
-  const Layer sh = q.sub("shaping");
+  const Table sh = q.sub("shaping");
   QLawShaping& s = cfg.shaping;
   s.m = sh.number("m", s.m, positive, kPositive);
   s.n = sh.number("n", s.n, positive, kPositive);
@@ -460,7 +291,7 @@ void read_qlaw(const Layer& top, BatchCaseSpec& c) {
   s.w_p = sh.number("w_p", s.w_p, non_negative, std::string(kNonNegative) + " (0: no periapsis penalty)");
   s.rp_min_km = sh.number("rp_min_km", s.rp_min_km, s.w_p > 0.0 ? positive : non_negative,
                           s.w_p > 0.0 ? "must be a finite number > 0 with w_p > 0" : kNonNegative);
-  const Layer co = q.sub("coasting");
+  const Table co = q.sub("coasting");
   QLawCoasting& k = cfg.coasting;
   k.eta_abs = co.number("eta_abs", k.eta_abs, [](double v) { return v <= 1.0; }, "must be a number <= 1 (<= 0: off)");
   k.eta_rel = co.number("eta_rel", k.eta_rel, [](double v) { return v <= 1.0; }, "must be a number <= 1 (<= 0: off)");
@@ -476,9 +307,9 @@ void read_qlaw(const Layer& top, BatchCaseSpec& c) {
   }
 }
 
-void read_dag(const Layer& top, BatchCaseSpec& c) {
+void read_dag(const Table& top, BatchCaseSpec& c) {
   top.require_table("dag", "must be a table with at least one target, e.g. a_km = { value = ..., tol = ... } (law = \"dag\")");
-  const Layer d = top.sub("dag");
+  const Table d = top.sub("dag");
   DagParams& p = c.dag;
   p.mu_km3_s2 = c.mu_km3_s2();
   p.initial = c.elements;
@@ -491,7 +322,7 @@ void read_dag(const Layer& top, BatchCaseSpec& c) {
                          {"raan_deg", &p.raan_rad, rad_per_deg}, {"argp_deg", &p.argp_rad, rad_per_deg}};
   bool any = false;
   for (const Slot& s : slots) {
-    const Layer t = d.sub(s.key);
+    const Table t = d.sub(s.key);
     if (!t.present() || !t.boolean("on", true)) continue;
     DagTarget& g = *s.target;
     g.on = true;
@@ -527,7 +358,7 @@ void read_dag(const Layer& top, BatchCaseSpec& c) {
   }
 }
 
-void read_scheme(const Layer& top, BatchCaseSpec& c) {
+void read_scheme(const Table& top, BatchCaseSpec& c) {
   c.scheme = top.choice("scheme", "held", {"held", "adaptive"}) == "held" ? BatchScheme::held : BatchScheme::adaptive;
   ode::Settings& st = c.settings;
   const double step_deg = top.number("hold_step_deg", 2.5, [](double v) { return v >= 1e-4 && v <= 11.45; },
@@ -548,8 +379,11 @@ void read_scheme(const Layer& top, BatchCaseSpec& c) {
 BatchCaseSpec read_case(const toml::table& own, std::size_t index, const toml::table* dflt, const std::string& file,
                         const std::string& note, ReferenceRequest& request) {
   const std::string path = "case[" + std::to_string(index) + "]";
-  check_keys(own, case_schema(true), path, "[[case]]", file, note);
-  Layer top(&own, path, dflt, "defaults", file, note);
+  Table own_only(file, &own, path);
+  own_only.set_note(note);
+  check_keys(own_only, case_schema(true), "[[case]]");
+  Table top(file, &own, path, dflt, "defaults");
+  top.set_note(note);
   top.hide_defaults_if_own_has(kStateForms, kStateForms);
   BatchCaseSpec c;
   const std::string law = top.choice("law", required, {"qlaw", "dag", "coast"});
@@ -595,14 +429,7 @@ BatchCaseSpec read_case(const toml::table& own, std::size_t index, const toml::t
 }  // namespace
 
 BatchFile parse_batch_file(std::string_view toml_text, const std::string& file_name) {
-  toml::table doc;
-  try {
-    doc = toml::parse(toml_text, file_name);
-  } catch (const toml::parse_error& e) {
-    const auto& at = e.source().begin;
-    throw InputError(file_name, "line " + std::to_string(at.line), "'" + line_text(toml_text, at.line) + "'",
-                     "TOML syntax error at column " + std::to_string(at.column) + ": " + std::string(e.description()));
-  }
+  const toml::table doc = toml_reader::parse_document(toml_text, file_name);
   const std::string& f = file_name;
   for (auto&& [k, v] : doc)
     if (k.str() != "defaults" && k.str() != "case")
@@ -611,7 +438,7 @@ BatchFile parse_batch_file(std::string_view toml_text, const std::string& file_n
   if (const toml::node* d = doc.get("defaults")) {
     if (!d->is_table()) throw InputError(f, "defaults", text_of(*d), "must be a table [defaults]" + line_note(d));
     dflt = d->as_table();
-    check_keys(*dflt, case_schema(false), "defaults", "[defaults]", f, "");
+    check_keys(Table(f, dflt, "defaults"), case_schema(false), "[defaults]");
   }
   const toml::node* cn = doc.get("case");
   const toml::array* arr = cn ? cn->as_array() : nullptr;
@@ -690,11 +517,7 @@ BatchFile parse_batch_file(std::string_view toml_text, const std::string& file_n
 }
 
 BatchFile load_batch_file(const std::string& path) {
-  std::ifstream in(path, std::ios::binary);
-  if (!in) throw InputError(path, "file", "\"" + path + "\"", std::string("cannot be read: ") + std::strerror(errno));
-  std::ostringstream text;
-  text << in.rdbuf();
-  return parse_batch_file(text.str(), path);
+  return parse_batch_file(toml_reader::read_text_file(path), path);
 }
 
 std::string prototype_key(const BatchCaseSpec& c) {

@@ -3,175 +3,23 @@
 #include <toml++/toml.h>
 
 #include <algorithm>
-#include <cerrno>
-#include <charconv>
 #include <cmath>
-#include <cstring>
-#include <fstream>
-#include <functional>
 #include <optional>
-#include <sstream>
 
 #include "core/constants/constants.hpp"
 #include "core/errors/input_error.hpp"
 #include "core/sgp4/tle.hpp"
 #include "core/time/time.hpp"
-#include "studies/scenario/toml_text.hpp"
+#include "studies/scenario/toml_reader.hpp"
 
 namespace lotus::studies {
 
 namespace {
 
-using toml_text::Keys;
-using Check = std::function<bool(double)>;
-constexpr std::nullopt_t required = std::nullopt;
-
+using namespace toml_reader;
 using toml_text::contains;
-using toml_text::line_text;
 using toml_text::join;
 using toml_text::number_text;
-using toml_text::text_of;
-using toml_text::type_name;
-
-// One TOML table being read: its path (for error fields), the keys it takes (any other key is an
-// error, to catch typos), who it is in messages (`owner`) and a note added to every message (the
-// phase name).
-class Table {
- public:
-  Table(const toml::table& t, std::string path, const std::string& file, Keys keys, std::string owner,
-        bool check_keys_now = true)
-      : t_(t), path_(std::move(path)), file_(file), keys_(std::move(keys)), owner_(std::move(owner)) {
-    if (check_keys_now) check_keys();
-  }
-
-  void allow(const Keys& more) { keys_.insert(keys_.end(), more.begin(), more.end()); }
-  void set_note(std::string note) { note_ = std::move(note); }
-  const std::string& file() const { return file_; }
-
-  void check_keys() const {
-    for (auto&& [k, v] : t_)
-      if (!contains(keys_, k.str()))
-        fail(k.str(), "not a key of " + owner_ + ", which takes: " + join(keys_));
-  }
-
-  std::string field(std::string_view key) const {
-    return path_.empty() ? std::string(key) : path_ + "." + std::string(key);
-  }
-  bool has(std::string_view key) const { return t_.get(key) != nullptr; }
-
-  [[noreturn]] void fail(std::string_view key, const std::string& valid) const {
-    const toml::node* n = t_.get(key);
-    const int line = n ? static_cast<int>(n->source().begin.line) : 0;
-    throw InputError(file_, field(key), n ? text_of(*n) : "missing",
-                     (n ? valid : "required; " + valid) + note_ +
-                         (line > 0 ? " (line " + std::to_string(line) + ")" : ""));
-  }
-
-  // A finite number (a TOML integer or float); `fallback` where the key is optional.
-  double number(std::string_view key, std::optional<double> fallback, const Check& ok,
-                const std::string& valid) const {
-    const toml::node* n = t_.get(key);
-    if (!n) {
-      if (fallback) return *fallback;
-      fail(key, valid);
-    }
-    double v = 0.0;
-    if (const auto* f = n->as_floating_point())
-      v = f->get();
-    else if (const auto* i = n->as_integer())
-      v = static_cast<double>(i->get());
-    else
-      fail(key, "must be a number, not " + type_name(*n) + "; " + valid);
-    if (!std::isfinite(v) || !ok(v)) fail(key, valid);
-    return v;
-  }
-
-  int integer(std::string_view key, int fallback, int lo, int hi) const {
-    const toml::node* n = t_.get(key);
-    if (!n) return fallback;
-    const std::string valid = "must be an integer " + std::to_string(lo) + ".." + std::to_string(hi);
-    const auto* i = n->as_integer();
-    if (!i) fail(key, valid + ", not " + type_name(*n));
-    if (i->get() < lo || i->get() > hi) fail(key, valid);
-    return static_cast<int>(i->get());
-  }
-
-  std::string string(std::string_view key, std::optional<std::string> fallback,
-                     const std::string& valid = "must be a string") const {
-    const toml::node* n = t_.get(key);
-    if (!n) {
-      if (fallback) return *fallback;
-      fail(key, valid);
-    }
-    const auto* s = n->as_string();
-    if (!s) fail(key, "must be a string, not " + type_name(*n) + "; " + valid);
-    return s->get();
-  }
-
-  // A string that must be one of `choices`.
-  std::string choice(std::string_view key, std::optional<std::string> fallback, const Keys& choices) const {
-    const std::string valid = "must be one of: " + join(choices, " | ");
-    std::string s = string(key, fallback, valid);
-    if (!contains(choices, s)) fail(key, valid);
-    return s;
-  }
-
-  std::vector<std::string> strings(std::string_view key, const std::string& valid) const {
-    std::vector<std::string> out;
-    const toml::node* n = t_.get(key);
-    if (!n) return out;
-    const auto* a = n->as_array();
-    if (!a) fail(key, "must be an array of strings, not " + type_name(*n) + "; " + valid);
-    for (const auto& e : *a) {
-      if (!e.is_string()) fail(key, "must be an array of strings; " + valid);
-      out.push_back(*e.value<std::string>());
-    }
-    return out;
-  }
-
-  std::vector<double> numbers(std::string_view key, const std::string& valid) const {
-    std::vector<double> out;
-    const toml::node* n = t_.get(key);
-    if (!n) fail(key, valid);
-    const auto* a = n->as_array();
-    if (!a) fail(key, "must be an array of numbers, not " + type_name(*n) + "; " + valid);
-    for (const auto& e : *a) {
-      if (const auto* f = e.as_floating_point())
-        out.push_back(f->get());
-      else if (const auto* i = e.as_integer())
-        out.push_back(static_cast<double>(i->get()));
-      else
-        fail(key, "must be an array of numbers; " + valid);
-    }
-    return out;
-  }
-
-  // A sub-table; nullptr where it is optional and absent.
-  const toml::table* table(std::string_view key, bool is_required) const {
-    const toml::node* n = t_.get(key);
-    if (!n) {
-      if (is_required) fail(key, "must be a table [" + field(key) + "]");
-      return nullptr;
-    }
-    if (!n->is_table()) fail(key, "must be a table [" + field(key) + "], not " + type_name(*n));
-    return n->as_table();
-  }
-
- private:
-  const toml::table& t_;
-  std::string path_;
-  const std::string& file_;
-  Keys keys_;
-  std::string owner_;
-  std::string note_;
-};
-
-// The checks, with the words their messages use.
-const Check any_value = [](double) { return true; };
-const Check positive = [](double v) { return v > 0.0; };
-const Check non_negative = [](double v) { return v >= 0.0; };
-const char* const kPositive = "must be a finite number > 0";
-const char* const kNonNegative = "must be a finite number >= 0";
 
 double wrap_360(double deg) {
   double w = std::fmod(deg, 360.0);
@@ -181,9 +29,10 @@ double wrap_360(double deg) {
 
 OrbitSpec read_orbit(const Table& parent, std::string_view key) {
   const Keys elements = {"a_km", "e", "i_deg", "raan_deg", "argp_deg", "ta_deg"};
-  const Table t(*parent.table(key, true), parent.field(key), parent.file(),
-                {"a_km", "e", "i_deg", "raan_deg", "argp_deg", "ta_deg", "tle_line1", "tle_line2"},
-                "[" + parent.field(key) + "]");
+  Table t = parent.table(key, true);
+  t.takes({"a_km", "e", "i_deg", "raan_deg", "argp_deg", "ta_deg", "tle_line1", "tle_line2"},
+          "[" + parent.field(key) + "]")
+      .check_keys();
   OrbitSpec o;
   if (t.has("tle_line1") || t.has("tle_line2")) {
     for (const auto& k : elements)
@@ -246,15 +95,14 @@ Keys keys_of(const std::string& kind) {
   return {"end_altitude_km", "max_duration_s"};
 }
 
-LawSpec read_law(const Table& phase, const std::string& note) {
+// The law table takes the phase's note (its name) with it.
+LawSpec read_law(const Table& phase) {
   LawSpec l;
-  const toml::table* lt = phase.table("law", false);
-  if (!lt) return l;
-  Table t(*lt, phase.field("law"), phase.file(),
-          {"a_tol_km", "e_tol", "i_tol_deg", "w_a", "w_e", "w_i", "eta_min", "qlaw_k", "max_duration_s"},
-          "[phase.law]", false);
-  t.set_note(note);
-  t.check_keys();
+  Table t = phase.table("law", false);
+  if (!t.present()) return l;
+  t.takes({"a_tol_km", "e_tol", "i_tol_deg", "w_a", "w_e", "w_i", "eta_min", "qlaw_k", "max_duration_s"},
+          "[phase.law]")
+      .check_keys();
   l.a_tol_km = t.number("a_tol_km", l.a_tol_km, positive, kPositive);
   l.e_tol = t.number("e_tol", l.e_tol, positive, kPositive);
   l.i_tol_deg = t.number("i_tol_deg", l.i_tol_deg, positive, kPositive);
@@ -278,17 +126,16 @@ PhaseSpec read_phase(const toml::table& pt, int index, const std::string& file) 
   for (const auto& k : kKinds)
     for (const auto& key : keys_of(k))
       if (!contains(every, key)) every.push_back(key);
-  Table head(pt, path, file, every, "any phase");
+  Table t(file, &pt, path);
+  t.takes(every, "any phase").check_keys();  // before the name is known: no note yet
   PhaseSpec p;
-  p.name = head.string("name", required, "must be a non-empty string, unique among the phases");
-  if (p.name.empty()) head.fail("name", "must be a non-empty string, unique among the phases");
-  const std::string note = " (phase '" + p.name + "')";
-  head.set_note(note);
-  p.kind = head.choice("kind", required, kKinds);
-  Table t(pt, path, file, kCommonPhaseKeys, "a " + p.kind + " phase", false);
-  t.set_note(note);
-  t.allow(keys_of(p.kind));
-  t.check_keys();
+  p.name = t.string("name", required, "must be a non-empty string, unique among the phases");
+  if (p.name.empty()) t.fail("name", "must be a non-empty string, unique among the phases");
+  t.set_note(" (phase '" + p.name + "')");
+  p.kind = t.choice("kind", required, kKinds);
+  Keys own = kCommonPhaseKeys;
+  for (const auto& k : keys_of(p.kind)) own.push_back(k);
+  t.takes(own, "a " + p.kind + " phase").check_keys();
 
   const Keys methods = methods_of(p.kind);
   p.method = t.choice("method", methods.size() == 1 ? std::optional(methods[0]) : std::nullopt, methods);
@@ -308,7 +155,7 @@ PhaseSpec read_phase(const toml::table& pt, int index, const std::string& file) 
       if (!contains(options, p.compare[i]) || p.compare[i] == own ||
           std::find(p.compare.begin(), p.compare.begin() + i, p.compare[i]) != p.compare.begin() + i)
         t.fail("compare", "element [" + std::to_string(i) + "] = \"" + p.compare[i] + "\": " + valid);
-    p.law = read_law(t, note);
+    p.law = read_law(t);
   } else if (p.kind == "chase") {
     const std::string valid =
         "must be a non-empty array of non-zero in-track aim points (m), all of one sign, far to near "
@@ -323,7 +170,7 @@ PhaseSpec read_phase(const toml::table& pt, int index, const std::string& file) 
                "element [" + std::to_string(i) + "] = " + number_text(h[i]) + ": " + valid);
     p.hop_duration_s = t.number("hop_duration_s", p.hop_duration_s, non_negative,
                                 kNonNegative + std::string(" (0: half an orbit)"));
-    p.phasing_max_revs = t.integer("phasing_max_revs", p.phasing_max_revs, 1, 1000);
+    p.phasing_max_revs = static_cast<int>(t.integer("phasing_max_revs", p.phasing_max_revs, 1, 1000));
   } else if (p.kind == "deorbit") {
     p.target_altitude_km = t.number(
         "target_altitude_km", p.target_altitude_km, [](double v) { return v > 80.0 && v < 2000.0; },
@@ -372,22 +219,16 @@ void check_phase_order(const std::vector<PhaseSpec>& phases, const std::string& 
 }  // namespace
 
 Scenario parse_scenario(std::string_view toml_text, const std::string& file_name) {
-  toml::table doc;
-  try {
-    doc = toml::parse(toml_text, file_name);
-  } catch (const toml::parse_error& e) {
-    const auto& at = e.source().begin;
-    throw InputError(
-        file_name, "line " + std::to_string(at.line), "'" + line_text(toml_text, at.line) + "'",
-        "TOML syntax error at column " + std::to_string(at.column) + ": " + std::string(e.description()));
-  }
+  const toml::table doc = toml_reader::parse_document(toml_text, file_name);
   const std::string& f = file_name;
-  const Table top(doc, "", f, {"scenario", "propagator", "chaser", "thruster", "target", "phase", "output", "sweep"},
-                  "the top level");
+  Table top(f, &doc, "");
+  top.takes({"scenario", "propagator", "chaser", "thruster", "target", "phase", "output", "sweep"}, "the top level")
+      .check_keys();
   Scenario s;
   s.file = file_name;
 
-  const Table sc(*top.table("scenario", true), "scenario", f, {"name", "epoch_utc"}, "[scenario]");
+  Table sc = top.table("scenario", true);
+  sc.takes({"name", "epoch_utc"}, "[scenario]").check_keys();
   s.name = sc.string("name", required, "must be a non-empty string");
   if (s.name.empty()) sc.fail("name", "must be a non-empty string");
   const std::string epoch_valid = "must be an ISO 8601 UTC date and time, e.g. \"2022-01-20T06:15:00\"";
@@ -398,23 +239,22 @@ Scenario parse_scenario(std::string_view toml_text, const std::string& file_name
     sc.fail("epoch_utc", e.field() + " = " + e.value() + ": " + e.valid() + "; " + epoch_valid);
   }
 
-  if (const toml::table* pt = top.table("propagator", false)) {
-    const Table t(*pt, "propagator", f, {"forces", "integrator", "rtol", "atol", "hpop_degree", "semi_major_axis"},
-                  "[propagator]");
+  if (Table t = top.table("propagator", false); t.present()) {
+    t.takes({"forces", "integrator", "rtol", "atol", "hpop_degree", "semi_major_axis"}, "[propagator]").check_keys();
     PropagatorSpec& p = s.propagator;
     p.forces = t.choice("forces", p.forces, {"two-body", "j2", "j2-drag", "zonal", "medium", "hpop"});
     p.integrator = t.choice("integrator", p.integrator, {"rk4", "dopri5", "dop853"});
     p.rtol = t.number(
         "rtol", p.rtol, [](double v) { return v > 0.0 && v <= 1e-3; }, "must be a number in (0, 1e-3]");
     p.atol = t.number("atol", p.atol, positive, kPositive);
-    p.hpop_degree = t.integer("hpop_degree", p.hpop_degree, 2, 180);
+    p.hpop_degree = static_cast<int>(t.integer("hpop_degree", p.hpop_degree, 2, 180));
     p.semi_major_axis = t.choice("semi_major_axis", p.semi_major_axis, {"osculating", "mean"});
   }
 
   {
-    const Table t(*top.table("chaser", true), "chaser", f,
-                  {"dry_mass_kg", "propellant_kg", "cd", "drag_area_m2", "cr", "srp_area_m2", "orbit"},
-                  "[chaser]");
+    Table t = top.table("chaser", true);
+    t.takes({"dry_mass_kg", "propellant_kg", "cd", "drag_area_m2", "cr", "srp_area_m2", "orbit"}, "[chaser]")
+        .check_keys();
     ChaserSpec& c = s.chaser;
     c.dry_mass_kg = t.number("dry_mass_kg", required, positive, kPositive);
     c.propellant_kg = t.number("propellant_kg", required, non_negative, kNonNegative);
@@ -423,10 +263,10 @@ Scenario parse_scenario(std::string_view toml_text, const std::string& file_name
   }
 
   {
-    const Table t(
-        *top.table("thruster", true), "thruster", f,
-        {"thrust_n", "isp_s", "total_impulse_n_s", "min_impulse_bit_n_s", "duty_on_s", "duty_off_s"},
-        "[thruster]");
+    Table t = top.table("thruster", true);
+    t.takes({"thrust_n", "isp_s", "total_impulse_n_s", "min_impulse_bit_n_s", "duty_on_s", "duty_off_s"},
+            "[thruster]")
+        .check_keys();
     ThrusterSpec& th = s.thruster;
     th.thrust_n = t.number("thrust_n", required, positive, kPositive);
     th.isp_s = t.number("isp_s", required, positive, kPositive);
@@ -440,8 +280,8 @@ Scenario parse_scenario(std::string_view toml_text, const std::string& file_name
   }
 
   {
-    const Table t(*top.table("target", true), "target", f,
-                  {"name", "mass_kg", "cd", "drag_area_m2", "cr", "srp_area_m2", "orbit"}, "[target]");
+    Table t = top.table("target", true);
+    t.takes({"name", "mass_kg", "cd", "drag_area_m2", "cr", "srp_area_m2", "orbit"}, "[target]").check_keys();
     TargetSpec& g = s.target;
     g.name = t.string("name", g.name, "must be a non-empty string");
     if (g.name.empty()) t.fail("name", "must be a non-empty string");
@@ -465,13 +305,13 @@ Scenario parse_scenario(std::string_view toml_text, const std::string& file_name
     check_phase_order(s.phases, f);
   }
 
-  if (const toml::table* ot = top.table("output", false)) {
-    const Table t(*ot, "output", f, {"sample_s"}, "[output]");
+  if (Table t = top.table("output", false); t.present()) {
+    t.takes({"sample_s"}, "[output]").check_keys();
     s.output.sample_s = t.number("sample_s", s.output.sample_s, positive, kPositive);
   }
-  if (const toml::table* wt = top.table("sweep", false)) {
+  if (Table t = top.table("sweep", false); t.present()) {
     // The capture's unknowns (CaptureSweepSpec): both lists, every value > 0.
-    const Table t(*wt, "sweep", f, {"debris_mass_kg", "debris_area_m2"}, "[sweep]");
+    t.takes({"debris_mass_kg", "debris_area_m2"}, "[sweep]").check_keys();
     const std::string valid = "must be a non-empty array of numbers > 0";
     s.sweep.debris_mass_kg = t.numbers("debris_mass_kg", valid);
     s.sweep.debris_area_m2 = t.numbers("debris_area_m2", valid);
@@ -485,14 +325,6 @@ Scenario parse_scenario(std::string_view toml_text, const std::string& file_name
   return s;
 }
 
-Scenario load_scenario(const std::string& path) {
-  std::ifstream in(path, std::ios::binary);
-  if (!in)
-    throw InputError(path, "file", "\"" + path + "\"",
-                     std::string("cannot be read: ") + std::strerror(errno));
-  std::ostringstream text;
-  text << in.rdbuf();
-  return parse_scenario(text.str(), path);
-}
+Scenario load_scenario(const std::string& path) { return parse_scenario(toml_reader::read_text_file(path), path); }
 
 }  // namespace lotus::studies

@@ -21,6 +21,7 @@
 #include "core/errors/input_error.hpp"
 #include "studies/mission/mission_runner.hpp"
 #include "studies/scenario/scenario_file.hpp"
+#include "studies/scenario/toml_text.hpp"
 #include "studies/sweep/designs.hpp"
 #include "studies/report/csv.hpp"
 
@@ -46,16 +47,13 @@ struct SweepFile {
   std::vector<Parameter> parameters;
 };
 
-std::string toml_text(const toml::node& n) {
-  std::ostringstream s;
-  n.visit([&s](const auto& v) { s << v; });
-  return s.str();
-}
+using toml_text::text_of;
 
+// Not toml_reader::Table::number: the sweep file keeps its own short messages ("must be a number").
 double number(const toml::node& n, const std::string& where, const std::string& field) {
   if (const auto* f = n.as_floating_point()) return f->get();
   if (const auto* i = n.as_integer()) return static_cast<double>(i->get());
-  throw InputError(where, field, toml_text(n), "must be a number");
+  throw InputError(where, field, text_of(n), "must be a number");
 }
 
 SweepFile read_sweep_file(const std::string& path) {
@@ -67,13 +65,13 @@ SweepFile read_sweep_file(const std::string& path) {
   } catch (const std::exception& e) {
     throw InputError(path, "file", path, std::string("a readable TOML file (") + e.what() + ")");
   }
-  const std::vector<std::string> keys{"scenario", "design", "samples", "seed", "forces", "alternatives",
-                                      "capture_sweep", "threads", "parameter"};
+  const toml_text::Keys keys{"scenario", "design", "samples", "seed", "forces", "alternatives",
+                              "capture_sweep", "threads", "parameter"};
   for (const auto& [k, v] : doc)
-    if (std::find(keys.begin(), keys.end(), std::string(k.str())) == keys.end())
-      throw InputError(path, std::string(k.str()), toml_text(v), "not a key of a sweep file; valid: scenario, design, "
-                                                                 "samples, seed, forces, alternatives, capture_sweep, "
-                                                                 "threads, [[parameter]]");
+    if (!toml_text::contains(keys, k.str()))
+      throw InputError(path, std::string(k.str()), text_of(v), "not a key of a sweep file; valid: scenario, design, "
+                                                             "samples, seed, forces, alternatives, capture_sweep, "
+                                                             "threads, [[parameter]]");
   SweepFile s;
   const auto scen = doc["scenario"].value<std::string>();
   if (!scen) throw InputError(path, "scenario", "missing", "the scenario file (a string, relative to this file)");
@@ -97,7 +95,7 @@ SweepFile read_sweep_file(const std::string& path) {
     if (!t) throw InputError(path, at, "not a table", "[[parameter]] tables");
     for (const auto& [k, v] : *t)
       if (k.str() != "path" && k.str() != "values" && k.str() != "range")
-        throw InputError(path, at + "." + std::string(k.str()), toml_text(v), "not a key of [[parameter]]; valid: path, values, range");
+        throw InputError(path, at + "." + std::string(k.str()), text_of(v), "not a key of [[parameter]]; valid: path, values, range");
     Parameter p;
     const auto pp = (*t)["path"].value<std::string>();
     if (!pp || pp->empty()) throw InputError(path, at + ".path", "missing", "a TOML path of the scenario, e.g. target.mass_kg");
