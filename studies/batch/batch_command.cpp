@@ -43,18 +43,20 @@ GuidedSystem<T, Law, F> system_of(const BatchCaseSpec& c, const Law& law) {
   return sys;
 }
 
-/// Flies the cases `idx` of one group (one prototype) in one batch::run call.
+/// Flies the cases `idx` of one group (one prototype) in one batch::run call; laws[k] is case
+/// idx[k]'s law, installed on its lane by set_law_lane where it differs in per-lane values only.
 template <class Law, Formulation F, class Scheme>
-void fly_group(const BatchFile& bf, const std::vector<std::size_t>& idx, const Law& law, int threads, BatchRunResult& res) {
+void fly_group(const BatchFile& bf, const std::vector<std::size_t>& idx, const std::vector<Law>& laws, int threads,
+               BatchRunResult& res) {
   using Sys = GuidedSystem<dvec, Law, F>;
   using Scalar = GuidedSystem<double, Law, F>;
   const BatchCaseSpec& c0 = *bf.cases[idx[0]].spec;
-  const Sys proto = system_of<dvec, Law, F>(c0, law);
+  const Sys proto = system_of<dvec, Law, F>(c0, laws[0]);
   std::vector<std::array<double, 7>> y0;
   y0.reserve(idx.size());
-  for (std::size_t k : idx) {
-    const BatchCaseSpec& c = *bf.cases[k].spec;
-    y0.push_back(system_of<double, Law, F>(c, law).initial_state(c.state, c.mass_kg));
+  for (std::size_t k = 0; k < idx.size(); ++k) {
+    const BatchCaseSpec& c = *bf.cases[idx[k]].spec;
+    y0.push_back(system_of<double, Law, F>(c, laws[k]).initial_state(c.state, c.mass_kg));
   }
   const std::size_t n = idx.size();
   std::vector<batch::CaseResult<7>> out;
@@ -65,6 +67,7 @@ void fly_group(const BatchFile& bf, const std::vector<std::size_t>& idx, const L
         set_lane(sys.thrust_n, l, c.thrust_n);
         set_lane(sys.mdot_kg_s, l, c.mdot_kg_s);
         set_lane(sys.dry_mass_kg, l, c.dry_mass_kg);
+        if constexpr (Sys::has_lane_params) sys.set_law_lane(l, laws[k]);
         return batch::CaseStart<7>{0.0, y0[k], c.duration_s, c.exhaust_velocity_m_s};
       },
       c0.settings, out, {threads, 0, c0.record_every_s});
@@ -73,7 +76,7 @@ void fly_group(const BatchFile& bf, const std::vector<std::size_t>& idx, const L
   for (std::size_t k = 0; k < n; ++k) {
     BatchCaseOutput& o = res.cases[idx[k]];
     const BatchCaseSpec& c = *bf.cases[idx[k]].spec;
-    const Scalar sys = system_of<double, Law, F>(c, law);
+    const Scalar sys = system_of<double, Law, F>(c, laws[k]);
     o.result = std::move(out[k]);
     o.status = std::string(to_string(o.result.outcome));
     o.final_state = sys.cartesian(o.result.y);
@@ -84,12 +87,17 @@ void fly_group(const BatchFile& bf, const std::vector<std::size_t>& idx, const L
   }
 }
 
-template <class Law>
-void fly_scheme(const BatchFile& bf, const std::vector<std::size_t>& idx, const Law& law, int threads, BatchRunResult& res) {
+/// law_of(spec): the case's law.
+template <class LawOf>
+void fly_scheme(const BatchFile& bf, const std::vector<std::size_t>& idx, LawOf&& law_of, int threads, BatchRunResult& res) {
+  using Law = decltype(law_of(*bf.cases[idx[0]].spec));
+  std::vector<Law> laws;
+  laws.reserve(idx.size());
+  for (std::size_t k : idx) laws.push_back(law_of(*bf.cases[k].spec));
   if (bf.cases[idx[0]].spec->scheme == BatchScheme::held)
-    fly_group<Law, Formulation::mee, ode::HeldLongitude<ode::Rk4>>(bf, idx, law, threads, res);
+    fly_group<Law, Formulation::mee, ode::HeldLongitude<ode::Rk4>>(bf, idx, laws, threads, res);
   else
-    fly_group<Law, Formulation::cartesian, ode::Dop853>(bf, idx, law, threads, res);
+    fly_group<Law, Formulation::cartesian, ode::Dop853>(bf, idx, laws, threads, res);
 }
 
 /// The reference's state at t from its sample rows: the row itself at a sample time, cubic Hermite
@@ -192,9 +200,11 @@ BatchRunResult run_batch(const BatchFile& bf, int threads) {
   for (const std::vector<std::size_t>& idx : groups) {
     const BatchCaseSpec& c = *bf.cases[idx[0]].spec;
     switch (c.law) {
-      case BatchLaw::qlaw: fly_scheme(bf, idx, QLaw(c.qlaw), threads, res); break;
-      case BatchLaw::dag: fly_scheme(bf, idx, Dag(c.dag), threads, res); break;
-      case BatchLaw::coast: fly_scheme(bf, idx, CoastLaw{c.mu_km3_s2()}, threads, res); break;
+      case BatchLaw::qlaw: fly_scheme(bf, idx, [](const BatchCaseSpec& x) { return QLaw(x.qlaw); }, threads, res); break;
+      case BatchLaw::dag: fly_scheme(bf, idx, [](const BatchCaseSpec& x) { return Dag(x.dag); }, threads, res); break;
+      case BatchLaw::coast:
+        fly_scheme(bf, idx, [](const BatchCaseSpec& x) { return CoastLaw{x.mu_km3_s2()}; }, threads, res);
+        break;
     }
   }
   res.groups = groups.size();

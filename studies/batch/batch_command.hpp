@@ -2,11 +2,12 @@
 // `lotus batch FILE`: flies the cases of a case file (studies/batch/batch_file.hpp documents the
 // format) through the batch engine (core/batch/batch_runner.hpp) and writes one row per case.
 //
-// Grouping. The batch engine flies one system prototype: the law object, the forces, the epoch,
-// the altitude floor, the scheme and its settings, and the recording interval are shared by all
-// its lanes, while the thrust, mass flow, dry mass, initial state, time limit and exhaust speed
-// are per lane (set by the Loader). So the cases are grouped by prototype_key() (equal text =
-// equal prototype; the DAG's initial elements are part of its configuration), each group flies in
+// Grouping. The batch engine flies one system prototype: the law's configuration, the forces, the
+// epoch, the altitude floor, the scheme and its settings, and the recording interval are shared by
+// all its lanes, while the thrust, mass flow, dry mass, initial state, time limit, exhaust speed
+// and the law's per-lane values (Q-law weights and coasting thresholds; DAG weights, thresholds
+// and initial elements: GuidedSystem::set_law_lane) are per lane (set by the Loader). So the cases
+// are grouped by prototype_key() (equal text = shareable prototype), each group flies in
 // ONE batch::run call on SIMD packs of lotus::dvec, in order of first appearance, one group after
 // another (each call uses all the threads), and every result is written by its case index. A
 // lane's arithmetic does not depend on the other lanes (core tests check lanes against scalar runs

@@ -532,17 +532,24 @@ std::string prototype_key(const BatchCaseSpec& c) {
     k += fmt::format(";rtol={};atol={}", s.rtol, s.atol);
   if (c.law == BatchLaw::qlaw) {
     const QLawConfig& q = c.qlaw;
-    k += fmt::format(";target={},{},{},{},{};w={};tol={};shaping={},{},{},{},{},{},{};coast={},{},{};conv={};hk={}",
-                     q.target.a_km, q.target.f, q.target.g, q.target.h, q.target.k, fmt::join(q.weights, ","),
-                     fmt::join(q.tolerances, ","), q.shaping.m, q.shaping.n, q.shaping.r, q.shaping.b, q.shaping.k,
-                     q.shaping.w_p, q.shaping.rp_min_km, q.coasting.eta_abs, q.coasting.eta_rel, q.coasting.samples,
+    // weights and thresholds are per lane (GuidedSystem::set_law_lane): only which are on counts
+    std::string on;
+    for (double w : q.weights) on += w > 0.0 ? '1' : '0';
+    k += fmt::format(";target={},{},{},{},{};w_on={};tol={};shaping={},{},{},{},{},{},{};coast_on={},{},{};conv={};hk={}",
+                     q.target.a_km, q.target.f, q.target.g, q.target.h, q.target.k, on, fmt::join(q.tolerances, ","),
+                     q.shaping.m, q.shaping.n, q.shaping.r, q.shaping.b, q.shaping.k, q.shaping.w_p, q.shaping.rp_min_km,
+                     q.coasting.eta_abs > 0.0, q.coasting.eta_rel > 0.0, q.coasting.samples,
                      static_cast<int>(q.convergence), q.exact_hk_max);
   } else if (c.law == BatchLaw::dag) {
+    // weights, thresholds and the start (initial elements) are per lane: only whether any
+    // threshold is on counts
     const DagParams& p = c.dag;
-    const Keplerian<double>& i = p.initial;
-    k += fmt::format(";initial={},{},{},{},{},{}", i.a_km, i.e, i.i, i.raan, i.argp, i.ta);
-    for (const DagTarget* t : {&p.a_km, &p.e, &p.i_rad, &p.raan_rad, &p.argp_rad})
-      k += t->on ? fmt::format(";t={},{},{},{}", t->value, t->tol, t->weight, t->eta_min) : std::string(";t=off");
+    bool any_threshold = false;
+    for (const DagTarget* t : {&p.a_km, &p.e, &p.i_rad, &p.raan_rad, &p.argp_rad}) {
+      k += t->on ? fmt::format(";t={},{}", t->value, t->tol) : std::string(";t=off");
+      any_threshold = any_threshold || (t->on && t->eta_min > 0.0);
+    }
+    k += fmt::format(";thresholds={}", any_threshold);
     k += fmt::format(";blend={};band={};reg={};beta={}", static_cast<int>(p.blend), p.hold_band, p.phase_reg, p.blend_eta_min);
   }
   return k;

@@ -125,9 +125,11 @@ BatchFile load_batch_file(const std::string& path);
 /// The same from TOML text; `file_name` is the `where` of errors.
 BatchFile parse_batch_file(std::string_view toml_text, const std::string& file_name);
 
-/// The text that is equal for two cases exactly when their system prototypes are the same (law
-/// and its configuration, forces, epoch, altitude floor, scheme and its settings, recording
-/// interval): cases with the same key fly in one batch-engine call.
+/// The text that is equal for two cases exactly when they can share a system prototype (law and
+/// its configuration, forces, epoch, altitude floor, scheme and its settings, recording interval):
+/// cases with the same key fly in one batch-engine call. The law values that GuidedSystem::
+/// set_law_lane sets per lane (Q-law weights and coasting thresholds; DAG weights, thresholds and
+/// initial elements) are left out, only which of them are on counts.
 std::string prototype_key(const BatchCaseSpec& c);
 
 }  // namespace lotus::studies

@@ -140,6 +140,15 @@ TEST(BatchCommand, GtoGeoNominalIsBitForBitTheCppSystem) {
   }
   EXPECT_EQ(by_name(r, "dag-nominal").group, by_name(r, "dag-thrust-plus10").group);
   EXPECT_EQ(r.groups, 3u);
+  // Other Q-law weights and thresholds are set per lane (GuidedSystem::set_law_lane): same group,
+  // and exactly the flight of a system whose law has those weights, flown alone.
+  const BatchCaseOutput& fw = by_name(r, "qlaw-front-weights");
+  EXPECT_EQ(fw.group, nominal.group);
+  batch::CaseResult<7> own = fly(gto_geo::system<double, QLaw, Formulation::mee>(
+      QLaw(gto_geo::qlaw_config({1.5, 3.0, 3.0, 2.0, 2.0}, 0.35, 0.1))));
+  own.dv_m_s = fw.result.dv_m_s;
+  expect_same(fw.result, own, "front weights vs their own law alone");
+  EXPECT_NE(fw.result.tof_s, nominal.result.tof_s);
   for (const auto& o : r.cases) std::printf("  %-22s %-20s tof %8.3f TU  mass %.5f  group %zu\n", o.name.c_str(), o.status.c_str(),
                                             o.result.tof_s, o.result.y[6], o.group);
 }
