@@ -15,6 +15,15 @@
 // effectivity samples the orbit):
 //   Vec3<T> L::direction(const CartesianState<T>& s, const T& mass_kg, const T& accel_km_s2) const;
 // returning exactly command().dir_ric; the equations of motion then call it at every stage.
+// Optionally, per-lane parameters, so that cases with different law settings share a SIMD pack
+// (GuidedSystem::set_law_lane; QLaw and Dag have them):
+//   P<T> L::lane_params<T>() const;                      // the law's own values on every lane
+//   void L::set_lane_params(P<T>& p, int l, const L& other) const;  // lane l takes other's values;
+//                                                        // InputError if other differs otherwise
+//   command(s, mass, accel, const P<T>&), direction(s, mass, accel, const P<T>&)
+// with the arithmetic of command(s, mass, accel) (one copy), so that a lane flies bit for bit as
+// `other` would alone. What may vary per lane is the law's choice (weights, thresholds, ...);
+// which elements are targeted, and which switches exist, stay the pack's.
 // command().coast_switch >= 0 means "worth thrusting now" (Q-law: effectivity minus threshold;
 // DAG: efficiency minus threshold); it must be continuous in the state, so that the integrator can
 // locate its zero crossings (restart events) and thrust exactly between them.
