@@ -38,6 +38,7 @@
 #include <cmath>
 #include <vector>
 
+#include "core/integrators/events.hpp"
 #include "core/integrators/rk_engine.hpp"
 
 namespace lotus::ode {
@@ -127,29 +128,19 @@ class HeldEngine {
     const M m = loaded_;
     if (none(m)) return;
     sys_.on_start(m, t_, y_);
-    loaded_ = m && !m;
+    // lanes already beyond a terminal condition end at once (as in ode::Engine)
     M past = m && !m;
     Vec<T, 3> g;
     sys_.terminal(t_, y_, g);
-    const Outcome terminal_outcome[3] = {Outcome::altitude_floor, Outcome::propellant_exhausted, Outcome::converged};
-    for (int e = 0; e < 3; ++e) {
-      const M beyond = m && !past && (g[e] <= T(0.0));
-      for (int l = 0; l < W; ++l)
-        if (lane(beyond, l)) outcome_[l] = terminal_outcome[e];
-      past = past || beyond;
-    }
+    for (int e = 0; e < 3; ++e) detail::end_where<T>(m, g[e] <= T(0.0), kTerminalOutcome[e], outcome_, past);
     // backward flight: dt/dL < 0 is not a held-longitude segment (L always increases)
-    const M backward = m && !past && (dir_ < T(0.0));
-    for (int l = 0; l < W; ++l)
-      if (lane(backward, l)) outcome_[l] = Outcome::non_finite;
-    const M empty = m && !past && !backward && (t_ == t_end_);
-    for (int l = 0; l < W; ++l)
-      if (lane(empty, l)) outcome_[l] = Outcome::time_limit;
+    detail::end_where<T>(m, dir_ < T(0.0), Outcome::non_finite, outcome_, past);
+    detail::start_lanes(m, past, t_, t_end_, active_, loaded_, outcome_);
+    // a non-finite start ends the lane (an outcome found above stays)
     M bad = m && !m;
     for (int q = 0; q < N; ++q) bad = bad || !is_finite(y_[q]);
-    for (int l = 0; l < W; ++l)
-      if (lane(m && bad && !past, l)) outcome_[l] = Outcome::non_finite;
-    active_ = (active_ || m) && !past && !backward && !empty && !bad;
+    detail::set_outcome<T>(m && bad && !past, Outcome::non_finite, outcome_);
+    active_ = active_ && !bad;
   }
 
   void start(double t0, const std::array<double, N>& y0, double t_end) {
@@ -284,11 +275,10 @@ class HeldEngine {
     hold_valid_ = hold_valid_ || ok;
     steps_ = steps_ + select(ok, T(1.0), T(0.0));
     finish(bad, Outcome::non_finite);
-    const Outcome terminal_outcome[3] = {Outcome::altitude_floor, Outcome::propellant_exhausted, Outcome::converged};
     M done = ok && !ok;
     for (int e = 0; e < 3; ++e) {
       const M hit = ok && !done && (g[e] <= T(0.0));
-      finish(hit, terminal_outcome[e]);
+      finish(hit, kTerminalOutcome[e]);
       done = done || hit;
     }
     finish(ok && !done && reached_end, Outcome::time_limit);
@@ -328,11 +318,12 @@ class HeldEngine {
   const Hold& last_hold() const { return hold_last_; }
 
  private:
+  /// outcomes of the system's terminal functions 0, 1, 2 (each ends the lane where it is <= 0)
+  static constexpr Outcome kTerminalOutcome[3] = {Outcome::altitude_floor, Outcome::propellant_exhausted,
+                                                  Outcome::converged};
+
   void finish(const M& m, Outcome o) {
-    if (none(m)) return;
-    for (int l = 0; l < W; ++l)
-      if (lane(m, l)) outcome_[l] = o;
-    active_ = active_ && !m;
+    if (any(m)) detail::finish_lanes<T>(m, o, outcome_, active_);
   }
 
   /// d(z)/dL at true longitude (cos_l, sin_l) for the system state y (y[5] = L) and time t:

@@ -6,27 +6,25 @@
 //
 // Step-size control and error norm: Hairer, Norsett & Wanner, Solving ODEs I (2nd ed.), II.4
 // (eq. 4.11-4.13), with DOP853's combined 5th/3rd-order estimate (II.10) and Hairer's initial
-// step (HINIT). Events: a switching function g(t, y) per event; a sign change within a step is
-// located on the dense output by the Illinois variant of regula falsi (Dowell & Jarratt 1971),
-// lane by lane but in lockstep, then the lane stops (terminate) or restarts there (restart: the
-// system switches mode, e.g. thrust on/off at shadow entry).
+// step (HINIT; detail::hinit, shared with the Runge-Kutta-Nystrom engine). Events: a switching
+// function g(t, y) per event; a sign change within a step is located on the dense output by the
+// Illinois variant of regula falsi (Dowell & Jarratt 1971), lane by lane but in lockstep, then the
+// lane stops (terminate) or restarts there (restart: the system switches mode, e.g. thrust on/off
+// at shadow entry). That event logic is events.hpp, one copy for all engines.
 //
 // Nothing here allocates: all storage is std::array sized at compile time.
 #include <array>
-#include <cstdint>
 #include <limits>
 #include <string>
 #include <utility>
 
 #include "core/errors/input_error.hpp"
+#include "core/integrators/events.hpp"
 #include "core/integrators/outcome.hpp"
 #include "core/integrators/tableaus.hpp"
 #include "core/math/lane.hpp"
 
 namespace lotus::ode {
-
-template <class T, int N>
-using Vec = std::array<T, N>;
 
 /// Integrator settings. Tolerances are per component: sk = atol + rtol * max(|y0|, |y1|).
 struct Settings {
@@ -68,17 +66,6 @@ struct Settings {
   }
 };
 
-enum class EventAction : std::uint8_t {
-  terminate,  ///< the lane ends at the event with the event's outcome
-  restart,    ///< the lane is cut at the event, the system switches mode, integration goes on
-};
-
-struct EventSpec {
-  EventAction action = EventAction::terminate;
-  int direction = 0;  ///< +1: only g rising through 0, -1: only falling, 0: both
-  Outcome outcome = Outcome::event;
-};
-
 namespace detail {
 template <std::size_t... I, class F>
 constexpr void static_for_impl(std::index_sequence<I...>, F&& f) {
@@ -94,9 +81,21 @@ constexpr void static_for(F&& f) {
 template <class Tab>
 concept HasExtraDense = requires { Tab::c_extra; };
 
-template <class T, int N>
-inline void merge(const mask_t<T>& m, const Vec<T, N>& src, Vec<T, N>& dst) {
-  for (int q = 0; q < N; ++q) dst[q] = select(m, src[q], dst[q]);
+/// Hairer's HINIT (DOP853 code), per lane, for a method of order Order: dnf and dny are the
+/// squared scaled norms of f0 and y0, span = |t_end - t0|, dir the direction of flight, and
+/// der2_at(h) the squared scaled norm of f(t0 + dir h, y0 + dir h f0) - f0 (one evaluation).
+template <int Order, class T, class Der2>
+inline T hinit(const Settings& set, const T& dnf, const T& dny, const T& span, const T& dir, Der2&& der2_at) {
+  T h = select((dnf <= T(1e-10)) || (dny <= T(1e-10)), T(1e-6), lm::sqrt(dny / dnf) * 0.01);
+  const T hmax = set.h_max > 0.0 ? lm::min(span, T(set.h_max)) : span;
+  h = lm::min(h, hmax);
+  h = select(h > T(0.0), h, T(1e-6));
+  const T der2 = lm::sqrt(der2_at(h)) / h;
+  const T der12 = lm::max(lm::abs(der2), lm::sqrt(dnf));
+  const T h1 = select(der12 <= T(1e-15), lm::max(T(1e-6), h * 1e-3), lm::pow(T(0.01) / der12, T(1.0 / Order)));
+  h = lm::min(lm::min(h * 100.0, h1), hmax);
+  h = select(h > T(0.0), h, T(1e-6));
+  return dir * h;
 }
 }  // namespace detail
 
@@ -132,7 +131,6 @@ class Engine {
   static constexpr int W = width_v<T>;
   using Y = Vec<T, N>;
   using M = mask_t<T>;
-  using G = Vec<T, (E > 0 ? E : 1)>;
 
   Engine(Sys& sys, const Settings& settings) : sys_(sys), set_(settings) {
     set_.validate("integrator settings");
@@ -159,40 +157,15 @@ class Engine {
   void prime() {
     const M m = loaded_;
     if (none(m)) return;
-    // A system with lane modes (thrust on/off, ...) sets them from the starting state first.
-    if constexpr (requires { sys_.on_start(m, t_, y_); }) sys_.on_start(m, t_, y_);
+    detail::on_start(sys_, m, t_, y_);
     Y f0;
     sys_.rhs(t_, y_, f0);
     detail::merge<T, N>(m, f0, f_);
     const T h0 = initial_step(f0);
     h_ = select(m, h0, h_);
-    M past = m && !m;  // lanes that start beyond a terminal event's switch
-    if constexpr (E > 0) {
-      G g;
-      sys_.events(t_, y_, g);
-      for (int e = 0; e < E; ++e) {
-        g_[e] = select(m, g[e], g_[e]);
-        // Already past a terminal condition at the start (below the altitude floor, tank empty,
-        // already converged): the lane ends at once with that outcome rather than never seeing
-        // the sign change.
-        const EventSpec spec = sys_.event_spec(e);
-        if (spec.action != EventAction::terminate || spec.direction == 0) continue;
-        const M beyond = m && !past && (spec.direction < 0 ? (g[e] <= T(0.0)) : (g[e] >= T(0.0)));
-        for (int l = 0; l < W; ++l)
-          if (lane(beyond, l)) outcome_[l] = spec.outcome;
-        past = past || beyond;
-      }
-    }
-    // A lane with nothing to do (t0 == t_end) is finished at once.
-    const M empty = m && (t_ == t_end_) && !past;
-    active_ = (active_ || m) && !empty && !past;
-    for (int l = 0; l < W; ++l)
-      if (lane(empty, l)) outcome_[l] = Outcome::time_limit;
-    if constexpr (!is_scalar_v<T>) {
-      loaded_ = T(0.0) > T(1.0);
-    } else {
-      loaded_ = false;
-    }
+    // lanes that start beyond a terminal event's switch end at once; t0 == t_end: nothing to do
+    const M past = events_.prime(sys_, m, t_, y_, outcome_);
+    detail::start_lanes(m, past, t_, t_end_, active_, loaded_, outcome_);
     // A non-finite start is a non-finite outcome, not a silent NaN later.
     M bad = !is_finite(h_);
     for (int q = 0; q < N; ++q) bad = bad || !is_finite(y_[q]) || !is_finite(f_[q]);
@@ -284,15 +257,11 @@ class Engine {
     t_prev_ = t_;
     h_last_ = h;
 
-    // ---- events ----
-    M stopped = ok && !ok;  // lanes cut at an event in this step
-    T t_cut = t_new;
-    Y y_cut = y_new;
-    int which[W];
-    for (int l = 0; l < W; ++l) which[l] = -1;
-    if constexpr (E > 0) {
-      if (any(ok)) locate_events(ok, h, y_new, t_new, stopped, t_cut, y_cut, which);
-    }
+    // ---- events (on the dense output, computed only if a lane needs it) ----
+    const auto cut = events_.locate(sys_, ok, h, y_new, t_new, t_prev_, [this](const T& theta) {
+      prepare_dense();
+      return dense_.eval(theta);
+    });
 
     // ---- commit ----
     detail::merge<T, N>(ok, y_new, y_);
@@ -300,10 +269,14 @@ class Engine {
     t_ = select(ok, t_new, t_);
     steps_ = steps_ + select(ok, T(1.0), T(0.0));
     rejects_ = rejects_ + select(act && !ok, T(1.0), T(0.0));
-    if constexpr (E > 0) {
-      if (any(stopped)) apply_events(stopped, t_cut, y_cut, which);
-    }
-    finish(ok && last && !stopped, Outcome::time_limit);
+    // restarted lanes go on from the cut with the derivative there (terminated lanes need none)
+    events_.apply(sys_, cut, t_, y_, outcome_, active_, [this](const M& restarted) {
+      Y f0;
+      sys_.rhs(t_, y_, f0);
+      ++fevals_;
+      detail::merge<T, N>(restarted, f0, f_);
+    });
+    finish(ok && last && !cut.stopped, Outcome::time_limit);
 
     // ---- next step size ----
     if constexpr (Tab::adaptive) {
@@ -365,10 +338,7 @@ class Engine {
 
  private:
   void finish(const M& m, Outcome o) {
-    if (none(m)) return;
-    for (int l = 0; l < W; ++l)
-      if (lane(m, l)) outcome_[l] = o;
-    active_ = active_ && !m;
+    if (any(m)) detail::finish_lanes<T>(m, o, outcome_, active_);
   }
 
   T error_norm(const T& h, const Y& y_new) const {
@@ -416,27 +386,18 @@ class Engine {
         dnf = dnf + lm::sq(f0[q] / sk);
         dny = dny + lm::sq(y_[q] / sk);
       }
-      T h = select((dnf <= T(1e-10)) || (dny <= T(1e-10)), T(1e-6), lm::sqrt(dny / dnf) * 0.01);
-      const T span = lm::abs(t_end_ - t_);
-      const T hmax = set_.h_max > 0.0 ? lm::min(span, T(set_.h_max)) : span;
-      h = lm::min(h, hmax);
-      h = select(h > T(0.0), h, T(1e-6));
-      Y y1, f1;
-      for (int q = 0; q < N; ++q) y1[q] = y_[q] + dir_ * h * f0[q];
-      sys_.rhs(t_ + dir_ * h, y1, f1);
-      ++fevals_;
-      T der2 = T(0.0);
-      for (int q = 0; q < N; ++q) {
-        const T sk = T(set_.atol) + T(set_.rtol) * lm::abs(y_[q]);
-        der2 = der2 + lm::sq((f1[q] - f0[q]) / sk);
-      }
-      der2 = lm::sqrt(der2) / h;
-      const T der12 = lm::max(lm::abs(der2), lm::sqrt(dnf));
-      const T h1 = select(der12 <= T(1e-15), lm::max(T(1e-6), h * 1e-3),
-                          lm::pow(T(0.01) / der12, T(1.0 / Tab::order)));
-      h = lm::min(lm::min(h * 100.0, h1), hmax);
-      h = select(h > T(0.0), h, T(1e-6));
-      return dir_ * h;
+      return detail::hinit<Tab::order>(set_, dnf, dny, lm::abs(t_end_ - t_), dir_, [&](const T& h) {
+        Y y1, f1;
+        for (int q = 0; q < N; ++q) y1[q] = y_[q] + dir_ * h * f0[q];
+        sys_.rhs(t_ + dir_ * h, y1, f1);
+        ++fevals_;
+        T der2 = T(0.0);
+        for (int q = 0; q < N; ++q) {
+          const T sk = T(set_.atol) + T(set_.rtol) * lm::abs(y_[q]);
+          der2 = der2 + lm::sq((f1[q] - f0[q]) / sk);
+        }
+        return der2;
+      });
     }
   }
 
@@ -499,126 +460,13 @@ class Engine {
     return h_last_ * acc;
   }
 
-  void locate_events(const M& ok, const T& h, const Y& y_new, const T& t_new, M& stopped, T& t_cut,
-                     Y& y_cut, int* which) {
-    G g_new;
-    sys_.events(t_new, y_new, g_new);
-    T theta_best = T(2.0);
-    for (int e = 0; e < E; ++e) {
-      const EventSpec spec = sys_.event_spec(e);
-      const T g0 = g_[e], g1 = g_new[e];
-      M rise = (g0 < T(0.0)) && (g1 >= T(0.0));
-      M fall = (g0 > T(0.0)) && (g1 <= T(0.0));
-      M cross = spec.direction > 0 ? rise : (spec.direction < 0 ? fall : (rise || fall));
-      cross = cross && ok;
-      // the new value becomes the reference for the next step, whatever happens here
-      g_[e] = select(ok, g1, g_[e]);
-      // A step that starts where this event just restarted the lane begins at a root of g: the
-      // bracket must exclude that root, or a second crossing later in the same step would be
-      // "found" at theta = 0 again and again. Move the bracket's start a little into the step
-      // (theta = 1e-6) where g has its post-crossing sign, and look for a root after it.
-      const M fresh = fresh_[e] && cross;
-      fresh_[e] = fresh_[e] && !ok;
-      T ta = T(0.0), ga = g0;
-      if (any(fresh)) {
-        prepare_dense();
-        constexpr double kTheta = 1e-6;
-        G ge;
-        sys_.events(t_prev_ + kTheta * h, dense_.eval(T(kTheta)), ge);
-        const M clean = fresh && (ge[e] * g0 > T(0.0));  // post-crossing sign, as expected
-        cross = cross && !(clean && (ge[e] * g1 > T(0.0)));  // no root after the restart point
-        ta = select(clean, T(kTheta), ta);
-        ga = select(clean, ge[e], ga);
-      }
-      if (none(cross)) continue;
-      prepare_dense();
-      // Illinois: a keeps the pre-crossing sign, b the post-crossing sign.
-      T tb = T(1.0), gb = g1, side = T(0.0);
-      const T tol = lm::max(T(1e-9) / lm::max(lm::abs(h), T(1e-300)), T(1e-14));
-      M open = cross;
-      G gc_all;
-      for (int it = 0; it < 80 && any(open); ++it) {
-        const T den = gb - ga;
-        T tc = select(den != T(0.0), (ta * gb - tb * ga) / den, (ta + tb) * 0.5);
-        tc = select(open, lm::clamp(tc, ta, tb), tb);
-        const Y yc = dense_.eval(tc);
-        sys_.events(t_prev_ + tc * h, yc, gc_all);
-        const T gc = gc_all[e];
-        const M same_b = open && (gc * gb > T(0.0));
-        const M same_a = open && !same_b && (gc * ga > T(0.0));
-        const M zero = open && !same_b && !same_a;
-        // c on b's side: move b, halve ga if b moved twice in a row
-        ga = select(same_b && (side < T(0.0)), ga * 0.5, ga);
-        tb = select(same_b || zero, tc, tb);
-        gb = select(same_b || zero, gc, gb);
-        side = select(same_b, T(-1.0), side);
-        // c on a's side: move a, halve gb if a moved twice in a row
-        gb = select(same_a && (side > T(0.0)), gb * 0.5, gb);
-        ta = select(same_a, tc, ta);
-        ga = select(same_a, gc, ga);
-        side = select(same_a, T(1.0), side);
-        open = open && !zero && ((tb - ta) > tol);
-      }
-      // earliest event wins
-      const M earlier = cross && (tb < theta_best);
-      theta_best = select(earlier, tb, theta_best);
-      for (int l = 0; l < W; ++l)
-        if (lane(earlier, l)) which[l] = e;
-      stopped = stopped || cross;
-    }
-    if (none(stopped)) return;
-    const T th = select(stopped, theta_best, T(1.0));
-    const Y yc = dense_.eval(th);
-    detail::merge<T, N>(stopped, yc, y_cut);
-    t_cut = select(stopped, t_prev_ + th * h, t_new);
-    // event values at the cut become the reference (post-crossing side)
-    G gc;
-    sys_.events(t_cut, y_cut, gc);
-    for (int e = 0; e < E; ++e) g_[e] = select(stopped, gc[e], g_[e]);
-    // keep the sign of the winning event on its post-crossing side even if |g| is ~0 there
-    for (int l = 0; l < W; ++l) {
-      if (which[l] < 0) continue;
-      const int e = which[l];
-      const double gend = lane(g_new[e], l);
-      double gl = lane(g_[e], l);
-      if (gl * gend <= 0.0) gl = gend > 0.0 ? 1e-300 : -1e-300;
-      set_lane(g_[e], l, gl);
-      if (sys_.event_spec(e).action == EventAction::restart) set_lane(fresh_[e], l, true);
-    }
-  }
-
-  void apply_events(const M& stopped, const T& t_cut, const Y& y_cut, const int* which) {
-    detail::merge<T, N>(stopped, y_cut, y_);
-    t_ = select(stopped, t_cut, t_);
-    M restarted = stopped && !stopped;
-    for (int e = 0; e < E; ++e) {
-      M lanes = stopped && !stopped;
-      for (int l = 0; l < W; ++l) set_lane(lanes, l, which[l] == e);
-      if (none(lanes)) continue;
-      const EventSpec spec = sys_.event_spec(e);
-      if (spec.action == EventAction::terminate) {
-        finish(lanes, spec.outcome);
-      } else {
-        sys_.on_event(e, lanes, t_, y_);
-        restarted = restarted || lanes;
-      }
-    }
-    if (any(restarted)) {
-      Y f0;
-      sys_.rhs(t_, y_, f0);
-      ++fevals_;
-      detail::merge<T, N>(restarted, f0, f_);
-    }
-  }
-
   Sys& sys_;
   Settings set_;
   T t_{}, t_end_{}, dir_{1.0}, h_{};
   Y y_{}, f_{}, f_new_{}, y_prev_{};
   T t_prev_{}, h_last_{};
   std::array<Y, S> k_{};
-  G g_{};
-  std::array<M, (E > 0 ? E : 1)> fresh_{};  ///< lanes whose last step ended at a restart of event e
+  EventState<Sys, T> events_{};  ///< event functions at t_ and the lanes just restarted
   M active_{}, loaded_{}, last_nonfinite_{};
   T steps_{}, rejects_{}, nonfinite_trials_{}, good_since_nonfinite_{};
   static constexpr double kMaxNonFiniteTrials = 20.0;

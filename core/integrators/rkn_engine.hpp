@@ -40,8 +40,8 @@
 // theta h, i.e. with the method's own order (12 for Dprkn12) for position and velocity; it costs
 // stages - 1 evaluations per call (per pack), which is paid only in steps that contain an event
 // or a recorded sample. theta = 1 reproduces the accepted state bit for bit and theta = 0 the start
-// state. Events: located on this dense output exactly as ode::Engine does (Illinois regula falsi,
-// 1e-9 s), then terminate or restart the lane.
+// state. Events: located on this dense output by the code of ode::Engine (events.hpp: Illinois
+// regula falsi, 1e-9 s), then terminate or restart the lane.
 //
 // Per lane: time, step size, outcome, acceptance (masks), non-finite handling (a lane whose trial
 // steps keep turning non-finite ends with Outcome::non_finite at its last good state, others are
@@ -52,6 +52,7 @@
 #include <string>
 
 #include "core/errors/input_error.hpp"
+#include "core/integrators/events.hpp"
 #include "core/integrators/outcome.hpp"
 #include "core/integrators/rk_engine.hpp"
 #include "core/integrators/rkn_tableaus.hpp"
@@ -124,7 +125,6 @@ class RknEngine {
   using Y = Vec<T, N>;
   using P = std::array<T, 3>;  ///< a position, velocity or acceleration, component by component
   using M = mask_t<T>;
-  using G = Vec<T, (E > 0 ? E : 1)>;
 
   RknEngine(Sys& sys, const Settings& settings) : sys_(sys), set_(settings) {
     set_.validate("integrator settings");
@@ -157,31 +157,13 @@ class RknEngine {
     const M m = loaded_;
     if (none(m)) return;
     check_velocity_free();  // the loader may have set thrust on a lane
-    if constexpr (requires { sys_.on_start(m, t_, y_); }) sys_.on_start(m, t_, y_);
+    detail::on_start(sys_, m, t_, y_);
     const P a0 = accel(t_, pos(y_), y_);
     for (int q = 0; q < 3; ++q) a_[q] = select(m, a0[q], a_[q]);
     const T h0 = initial_step(a0);
     h_ = select(m, h0, h_);
-    M past = m && !m;
-    if constexpr (E > 0) {
-      G g;
-      sys_.events(t_, y_, g);
-      for (int e = 0; e < E; ++e) {
-        g_[e] = select(m, g[e], g_[e]);
-        // already beyond a terminal condition at the start: the lane ends at once (ode::Engine)
-        const EventSpec spec = sys_.event_spec(e);
-        if (spec.action != EventAction::terminate || spec.direction == 0) continue;
-        const M beyond = m && !past && (spec.direction < 0 ? (g[e] <= T(0.0)) : (g[e] >= T(0.0)));
-        for (int l = 0; l < W; ++l)
-          if (lane(beyond, l)) outcome_[l] = spec.outcome;
-        past = past || beyond;
-      }
-    }
-    const M empty = m && (t_ == t_end_) && !past;
-    active_ = (active_ || m) && !empty && !past;
-    for (int l = 0; l < W; ++l)
-      if (lane(empty, l)) outcome_[l] = Outcome::time_limit;
-    loaded_ = m && !m;
+    const M past = events_.prime(sys_, m, t_, y_, outcome_);
+    detail::start_lanes(m, past, t_, t_end_, active_, loaded_, outcome_);
     M bad = !is_finite(h_);
     for (int q = 0; q < N; ++q) bad = bad || !is_finite(y_[q]);
     for (int q = 0; q < 3; ++q) bad = bad || !is_finite(a_[q]);
@@ -241,15 +223,9 @@ class RknEngine {
     t_prev_ = t_;
     h_last_ = h;
 
-    // ---- events ----
-    M stopped = ok && !ok;
-    T t_cut = t_new;
-    Y y_cut = y_new;
-    int which[W];
-    for (int l = 0; l < W; ++l) which[l] = -1;
-    if constexpr (E > 0) {
-      if (any(ok)) locate_events(ok, h, y_new, t_new, stopped, t_cut, y_cut, which);
-    }
+    // ---- events (on the dense output: the step re-taken) ----
+    const auto cut = events_.locate(sys_, ok, h, y_new, t_new, t_prev_,
+                                    [this](const T& theta) { return dense_eval(theta); });
 
     // ---- commit ----
     detail::merge<T, N>(ok, y_new, y_);
@@ -257,10 +233,14 @@ class RknEngine {
     t_ = select(ok, t_new, t_);
     steps_ = steps_ + select(ok, T(1.0), T(0.0));
     rejects_ = rejects_ + select(act && !ok, T(1.0), T(0.0));
-    if constexpr (E > 0) {
-      if (any(stopped)) apply_events(stopped, t_cut, y_cut, which);
-    }
-    finish(ok && last && !stopped, Outcome::time_limit);
+    // restarted lanes go on from the cut: their acceleration there (terminated lanes need none)
+    events_.apply(sys_, cut, t_, y_, outcome_, active_, [this](const M& restarted) {
+      check_velocity_free();  // a restart may have switched a mode on
+      const P a0 = accel(t_, pos(y_), y_);
+      ++fevals_;
+      for (int q = 0; q < 3; ++q) a_[q] = select(restarted, a0[q], a_[q]);
+    });
+    finish(ok && last && !cut.stopped, Outcome::time_limit);
 
     // ---- next step size (HNW II.4, eq. (4.13)) ----
     const T err_root = detail::dyadic_root<Tab::error_order>(err);
@@ -420,138 +400,24 @@ class RknEngine {
       dnf = dnf + lm::sq(y_[3 + q] / skr[q]) + lm::sq(a0[q] / skv[q]);
       dny = dny + lm::sq(y_[q] / skr[q]) + lm::sq(y_[3 + q] / skv[q]);
     }
-    T h = select((dnf <= T(1e-10)) || (dny <= T(1e-10)), T(1e-6), lm::sqrt(dny / dnf) * 0.01);
-    const T span = lm::abs(t_end_ - t_);
-    const T hmax = set_.h_max > 0.0 ? lm::min(span, T(set_.h_max)) : span;
-    h = lm::min(h, hmax);
-    h = select(h > T(0.0), h, T(1e-6));
-    // explicit Euler step of the first-order form, and f there
-    P r1, v1;
-    for (int q = 0; q < 3; ++q) {
-      r1[q] = y_[q] + dir_ * h * y_[3 + q];
-      v1[q] = y_[3 + q] + dir_ * h * a0[q];
-    }
-    const P a1 = accel(t_ + dir_ * h, r1, y_);
-    ++fevals_;
-    T der2 = T(0.0);
-    for (int q = 0; q < 3; ++q)
-      der2 = der2 + lm::sq((v1[q] - y_[3 + q]) / skr[q]) + lm::sq((a1[q] - a0[q]) / skv[q]);
-    der2 = lm::sqrt(der2) / h;
-    const T der12 = lm::max(lm::abs(der2), lm::sqrt(dnf));
-    const T h1 = select(der12 <= T(1e-15), lm::max(T(1e-6), h * 1e-3), lm::pow(T(0.01) / der12, T(1.0 / Tab::order)));
-    h = lm::min(lm::min(h * 100.0, h1), hmax);
-    h = select(h > T(0.0), h, T(1e-6));
-    return dir_ * h;
+    return detail::hinit<Tab::order>(set_, dnf, dny, lm::abs(t_end_ - t_), dir_, [&](const T& h) {
+      // explicit Euler step of the first-order form, and f there
+      P r1, v1;
+      for (int q = 0; q < 3; ++q) {
+        r1[q] = y_[q] + dir_ * h * y_[3 + q];
+        v1[q] = y_[3 + q] + dir_ * h * a0[q];
+      }
+      const P a1 = accel(t_ + dir_ * h, r1, y_);
+      ++fevals_;
+      T der2 = T(0.0);
+      for (int q = 0; q < 3; ++q)
+        der2 = der2 + lm::sq((v1[q] - y_[3 + q]) / skr[q]) + lm::sq((a1[q] - a0[q]) / skv[q]);
+      return der2;
+    });
   }
 
   void finish(const M& m, Outcome o) {
-    if (none(m)) return;
-    for (int l = 0; l < W; ++l)
-      if (lane(m, l)) outcome_[l] = o;
-    active_ = active_ && !m;
-  }
-
-  // Event location and application: the algorithm of ode::Engine (Illinois regula falsi on the
-  // dense output, earliest event wins, restart bracket moved off the restart root), on this
-  // engine's dense output.
-  void locate_events(const M& ok, const T& h, const Y& y_new, const T& t_new, M& stopped, T& t_cut, Y& y_cut,
-                     int* which) {
-    G g_new;
-    sys_.events(t_new, y_new, g_new);
-    T theta_best = T(2.0);
-    for (int e = 0; e < E; ++e) {
-      const EventSpec spec = sys_.event_spec(e);
-      const T g0 = g_[e], g1 = g_new[e];
-      M rise = (g0 < T(0.0)) && (g1 >= T(0.0));
-      M fall = (g0 > T(0.0)) && (g1 <= T(0.0));
-      M cross = spec.direction > 0 ? rise : (spec.direction < 0 ? fall : (rise || fall));
-      cross = cross && ok;
-      g_[e] = select(ok, g1, g_[e]);
-      const M fresh = fresh_[e] && cross;
-      fresh_[e] = fresh_[e] && !ok;
-      T ta = T(0.0), ga = g0;
-      if (any(fresh)) {
-        constexpr double kTheta = 1e-6;
-        G ge;
-        sys_.events(t_prev_ + kTheta * h, dense_eval(T(kTheta)), ge);
-        const M clean = fresh && (ge[e] * g0 > T(0.0));
-        cross = cross && !(clean && (ge[e] * g1 > T(0.0)));
-        ta = select(clean, T(kTheta), ta);
-        ga = select(clean, ge[e], ga);
-      }
-      if (none(cross)) continue;
-      T tb = T(1.0), gb = g1, side = T(0.0);
-      const T tol = lm::max(T(1e-9) / lm::max(lm::abs(h), T(1e-300)), T(1e-14));
-      M open = cross;
-      G gc_all;
-      for (int it = 0; it < 80 && any(open); ++it) {
-        const T den = gb - ga;
-        T tc = select(den != T(0.0), (ta * gb - tb * ga) / den, (ta + tb) * 0.5);
-        tc = select(open, lm::clamp(tc, ta, tb), tb);
-        const Y yc = dense_eval(tc);
-        sys_.events(t_prev_ + tc * h, yc, gc_all);
-        const T gc = gc_all[e];
-        const M same_b = open && (gc * gb > T(0.0));
-        const M same_a = open && !same_b && (gc * ga > T(0.0));
-        const M zero = open && !same_b && !same_a;
-        ga = select(same_b && (side < T(0.0)), ga * 0.5, ga);
-        tb = select(same_b || zero, tc, tb);
-        gb = select(same_b || zero, gc, gb);
-        side = select(same_b, T(-1.0), side);
-        gb = select(same_a && (side > T(0.0)), gb * 0.5, gb);
-        ta = select(same_a, tc, ta);
-        ga = select(same_a, gc, ga);
-        side = select(same_a, T(1.0), side);
-        open = open && !zero && ((tb - ta) > tol);
-      }
-      const M earlier = cross && (tb < theta_best);
-      theta_best = select(earlier, tb, theta_best);
-      for (int l = 0; l < W; ++l)
-        if (lane(earlier, l)) which[l] = e;
-      stopped = stopped || cross;
-    }
-    if (none(stopped)) return;
-    const T th = select(stopped, theta_best, T(1.0));
-    const Y yc = dense_eval(th);
-    detail::merge<T, N>(stopped, yc, y_cut);
-    t_cut = select(stopped, t_prev_ + th * h, t_new);
-    G gc;
-    sys_.events(t_cut, y_cut, gc);
-    for (int e = 0; e < E; ++e) g_[e] = select(stopped, gc[e], g_[e]);
-    for (int l = 0; l < W; ++l) {
-      if (which[l] < 0) continue;
-      const int e = which[l];
-      const double gend = lane(g_new[e], l);
-      double gl = lane(g_[e], l);
-      if (gl * gend <= 0.0) gl = gend > 0.0 ? 1e-300 : -1e-300;
-      set_lane(g_[e], l, gl);
-      if (sys_.event_spec(e).action == EventAction::restart) set_lane(fresh_[e], l, true);
-    }
-  }
-
-  void apply_events(const M& stopped, const T& t_cut, const Y& y_cut, const int* which) {
-    detail::merge<T, N>(stopped, y_cut, y_);
-    t_ = select(stopped, t_cut, t_);
-    M restarted = stopped && !stopped;
-    for (int e = 0; e < E; ++e) {
-      M lanes = stopped && !stopped;
-      for (int l = 0; l < W; ++l) set_lane(lanes, l, which[l] == e);
-      if (none(lanes)) continue;
-      const EventSpec spec = sys_.event_spec(e);
-      if (spec.action == EventAction::terminate) {
-        finish(lanes, spec.outcome);
-      } else {
-        sys_.on_event(e, lanes, t_, y_);
-        restarted = restarted || lanes;
-      }
-    }
-    // restarted lanes go on from the cut: their acceleration there (terminated lanes need none)
-    if (any(restarted)) {
-      check_velocity_free();  // a restart may have switched a mode on
-      const P a0 = accel(t_, pos(y_), y_);
-      ++fevals_;
-      for (int q = 0; q < 3; ++q) a_[q] = select(restarted, a0[q], a_[q]);
-    }
+    if (any(m)) detail::finish_lanes<T>(m, o, outcome_, active_);
   }
 
   Sys& sys_;
@@ -561,8 +427,7 @@ class RknEngine {
   P a_{}, a_prev_{};
   T t_prev_{}, h_last_{};
   std::array<P, S> k_{};  ///< the stage accelerations g_i of the last attempt
-  G g_{};                 ///< event functions at t_
-  std::array<M, (E > 0 ? E : 1)> fresh_{};  ///< lanes whose last step ended at a restart of event e
+  EventState<Sys, T> events_{};  ///< event functions at t_ and the lanes just restarted
   M active_{}, loaded_{}, last_nonfinite_{};
   T steps_{}, rejects_{}, nonfinite_trials_{}, good_since_nonfinite_{};
   static constexpr double kMaxNonFiniteTrials = 20.0;
