@@ -43,6 +43,7 @@ struct CartesianState {
 template <class T>
 struct Keplerian {
   T a_km{}, e{}, i{}, raan{}, argp{}, ta{};
+  bool operator==(const Keplerian&) const = default;  ///< T = double (configuration values)
 };
 
 /// Modified equinoctial elements (Walker et al. 1985): p = a (1 - e^2), f = e cos(argp + I raan),
@@ -59,6 +60,7 @@ struct ModifiedEquinoctial {
 template <class T>
 struct MeeA {
   T a_km{}, f{}, g{}, h{}, k{}, L{};
+  bool operator==(const MeeA&) const = default;  ///< T = double (configuration values)
 };
 
 /// Retrograde factor I of the equinoctial elements.

@@ -63,6 +63,7 @@ struct DagTarget {
   double tol = 0.0;      ///< convergence tolerance, > 0
   double weight = 1.0;   ///< direction weight W_dir >= 0 (eq. 10)
   double eta_min = 0.0;  ///< efficiency threshold in [0, 1] (0: never coast for this element)
+  bool operator==(const DagTarget&) const = default;
 };
 
 inline DagTarget dag_target(double value, double tol, double weight = 1.0, double eta_min = 0.0) {
@@ -93,6 +94,7 @@ struct DagParams {
   /// sides: a sliding mode that rotates the error with u at constant size (measured on the mission
   /// leg: chattered to the step limit, i 0.019 deg short). Coasting near the zero breaks it.
   double blend_eta_min = 0.0;
+  bool operator==(const DagParams&) const = default;
 };
 
 namespace dag {
@@ -518,13 +520,16 @@ class Dag {
     if (other.any_threshold_ != any_threshold_)
       throw InputError(where, "eta_min", any_threshold_ ? "all 0" : "> 0",
                        "thresholds must be on (some eta_min > 0) or off (all 0) as in the pack's law");
-    const DagParams &a = other.p_, &b = p_;
-    const DagTarget* ta[dag::N] = {&a.a_km, &a.e, &a.i_rad, &a.raan_rad, &a.argp_rad};
-    const DagTarget* tb[dag::N] = {&b.a_km, &b.e, &b.i_rad, &b.raan_rad, &b.argp_rad};
-    bool same = a.mu_km3_s2 == b.mu_km3_s2 && a.blend == b.blend && a.hold_band == b.hold_band &&
-                a.phase_reg == b.phase_reg && a.blend_eta_min == b.blend_eta_min;
-    for (int j = 0; j < dag::N; ++j) same = same && ta[j]->value == tb[j]->value && ta[j]->tol == tb[j]->tol;
-    if (!same)
+    // other's parameters with this law's per-lane values: equal to this law's, or not shareable
+    DagParams same = other.p_;
+    same.initial = p_.initial;
+    DagTarget* ts[dag::N] = {&same.a_km, &same.e, &same.i_rad, &same.raan_rad, &same.argp_rad};
+    const DagTarget* tp[dag::N] = {&p_.a_km, &p_.e, &p_.i_rad, &p_.raan_rad, &p_.argp_rad};
+    for (int j = 0; j < dag::N; ++j) {
+      ts[j]->weight = tp[j]->weight;
+      ts[j]->eta_min = tp[j]->eta_min;
+    }
+    if (!(same == p_))
       throw InputError(where, "params", "differ",
                        "lanes of one pack may differ in weights, eta_min and initial elements only (targets, "
                        "tolerances, blend, hold_band, phase_reg, blend_eta_min and mu are the pack's)");

@@ -64,6 +64,7 @@ struct QLawConfig {
   QLawCoasting coasting{};
   QLawConvergence convergence = QLawConvergence::max_ratio;
   bool exact_hk_max = false;  ///< false: Varga & Perez eq. 17-18 (as pyqlaw); true: true maxima
+  bool operator==(const QLawConfig&) const = default;
 };
 
 /// The law's slow elements (a, f, g, h, k) and the position on the orbit (cos L, sin L).
@@ -152,7 +153,8 @@ class QLaw {
     same.weights = cfg_.weights;
     same.coasting.eta_abs = cfg_.coasting.eta_abs;
     same.coasting.eta_rel = cfg_.coasting.eta_rel;
-    if (!same_config(same, cfg_))
+    same.target.L = cfg_.target.L;  // not used by the law
+    if (!(same == cfg_))
       throw InputError("QLaw lane", "config", "differs",
                        "lanes of one pack may differ in weights and coasting thresholds only (target, tolerances, "
                        "shaping, mu and variant are the pack's)");
@@ -325,16 +327,6 @@ class QLaw {
     const Parts<T> c = parts(oe, value(oe, w));
     mask_t<T> ok;
     return qlaw_detail::descent_direction(d_at(c, oe.cos_l, oe.sin_l), ok);
-  }
-  static bool same_config(const QLawConfig& a, const QLawConfig& b) {
-    const auto eq5 = [](const std::array<double, 5>& x, const std::array<double, 5>& y) { return x == y; };
-    return a.mu_km3_s2 == b.mu_km3_s2 && a.target.a_km == b.target.a_km && a.target.f == b.target.f &&
-           a.target.g == b.target.g && a.target.h == b.target.h && a.target.k == b.target.k &&
-           eq5(a.weights, b.weights) && eq5(a.tolerances, b.tolerances) && a.shaping.m == b.shaping.m &&
-           a.shaping.n == b.shaping.n && a.shaping.r == b.shaping.r && a.shaping.b == b.shaping.b &&
-           a.shaping.k == b.shaping.k && a.shaping.w_p == b.shaping.w_p && a.shaping.rp_min_km == b.shaping.rp_min_km &&
-           a.coasting.eta_abs == b.coasting.eta_abs && a.coasting.eta_rel == b.coasting.eta_rel &&
-           a.coasting.samples == b.coasting.samples && a.convergence == b.convergence && a.exact_hk_max == b.exact_hk_max;
   }
 
   /// Per-state constants of D(L): the gradient folded into the Gauss coefficients.

@@ -34,6 +34,7 @@ struct QLawShaping {
   double w_p = 1.0;         ///< penalty weight, >= 0 (0: no periapsis penalty)
   double rp_min_km = 6578.0;  ///< minimum periapsis radius [km], > 0 when w_p > 0 (default:
                               ///< Petropoulos's 6578 km, 200 km above the Earth)
+  bool operator==(const QLawShaping&) const = default;
 };
 
 /// Coasting by effectivity (Petropoulos 2004, sec. IV): thrust only where both effectivities reach
@@ -43,6 +44,7 @@ struct QLawCoasting {
   double eta_rel = 0.0;  ///< relative effectivity threshold (0: off)
   int samples = 36;      ///< true-longitude samples over the osculating orbit, 4..4096
   bool enabled() const { return eta_abs > 0.0 || eta_rel > 0.0; }
+  bool operator==(const QLawCoasting&) const = default;
 };
 
 /// How the per-element errors combine in convergence(): the largest ratio (every targeted element
