@@ -207,8 +207,8 @@ DagParams dag_canonical_params() { return gto_geo::dag_params(); }
 void BM_gto_geo_dag_held(benchmark::State& st) {
   run_gto_geo<Dag, Formulation::mee, ode::HeldLongitude<ode::Rk4>>(st, Dag(dag_canonical_params()), held_settings(st));
 }
-/// The same with the DAG settings of the fastest point of the gto-geo front
-/// (results/pareto/gto_geo: weights a, e, i = 2.18569, 2.28274, 2.17093, eta_min 0.21567).
+/// The same with the DAG settings of the fastest point of the session-3 gto-geo front (published blend;
+/// weights a, e, i = 2.18569, 2.28274, 2.17093, eta_min 0.21567; the front now uses the efficiency-weighted blend).
 DagParams dag_front_params() {
   DagParams p = dag_canonical_params();
   p.a_km = dag_target(1.0, 1e-3, 2.18569, 0.21567);

@@ -1,7 +1,7 @@
 // Lane math of core/math/lane.hpp that is computed by lotus itself rather than the C library:
-// lm::vatan2 (Cephes' atan polynomial in lane arithmetic). Reference: glibc's std::atan2, which is
-// correctly rounded in practice (documented error bound of glibc 2.36 for atan2 on x86_64: 0 ulp
-// in the libm-test-ulps table), so the distance to it in ulp is the error of vatan2.
+// lm::vatan2 (Cephes' atan polynomial in lane arithmetic). Reference: glibc's std::atan2; what is
+// measured is the distance to it in ulp (the true error of vatan2 is that plus the library's own,
+// which glibc keeps within its published per-function ulp bounds).
 #include <gtest/gtest.h>
 
 #include <cmath>

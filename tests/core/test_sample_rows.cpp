@@ -57,7 +57,9 @@ TEST(SampleRows, ElementsAnglesAndRicAgainstClohessyWiltshire) {
     EXPECT_NEAR(r.beta_rad, 0.0, 1e-12);
     EXPECT_LT(std::abs(r.alpha_rad), 1e-3);
     EXPECT_EQ(r.throttle, 1.0);
-    if (j > 0) EXPECT_LT(r.mass_kg, rows[j - 1].mass_kg);
+    if (j > 0) {
+      EXPECT_LT(r.mass_kg, rows[j - 1].mass_kg);
+    }
     ASSERT_TRUE(r.ric.has_value());
     const double t = r.t_s;
     const double x_cw = 2.0 * f / (n * n) * (n * t - std::sin(n * t));

@@ -181,7 +181,9 @@ TEST(ParetoCommand, FrontsAreNonDominatedConvergedAndAboveTheImpulsiveBound) {
     double hv = 0.0;
     for (std::size_t i = 0; i < lf.front.size(); ++i) {
       const double t_next = i + 1 < lf.front.size() ? lf.front[i + 1].tof_days : r.hv_reference[0];
-      if (i + 1 < lf.front.size()) EXPECT_LT(lf.front[i + 1].propellant_kg, lf.front[i].propellant_kg) << lf.law << " " << i;
+      if (i + 1 < lf.front.size()) {
+        EXPECT_LT(lf.front[i + 1].propellant_kg, lf.front[i].propellant_kg) << lf.law << " " << i;
+      }
       hv += (t_next - lf.front[i].tof_days) * (r.hv_reference[1] - lf.front[i].propellant_kg);
     }
     EXPECT_NEAR(lf.hypervolume, hv, 1e-12 * hv);
