@@ -95,11 +95,10 @@ TEST(BatchCommand, GtoGeoNominalIsBitForBitTheCppSystem) {
   // Source: studies/gto_geo/gto_geo_problem.hpp's system flown through batch::run with the
   // held-control scheme at 2.5 deg (the settings of lotus gto-geo-front): the example file's
   // nominal Q-law case must give exactly (==, every bit) the same outcome, time, state, segment
-  // count and propellant, on SIMD lanes (dvec) and on scalar lanes. Its time of flight must be
-  // results/bench/README.md's figure for tests/core/test_held_engine.cpp's benchmark setting,
-  // 108.38 TU, less at most one segment: that figure was the end of the segment in which the
-  // flight converged, and the held scheme now locates the convergence inside it (a 2.5 deg segment
-  // lasts 0.0436 TU on the final orbit, n = 1; 0.005 TU for the figure's last digit).
+  // count and propellant, on SIMD lanes (dvec) and on scalar lanes. Against the published case:
+  // pyqlaw examples/test_GTO2GEO.py (Y. Shimane; the same held scheme with 5-deg eccentric-anomaly
+  // steps) reaches GEO in 107.82 TU with final mass 0.82246; the Q-law issue's acceptance is 2 %
+  // in time of flight and 0.3 % in final mass (tests/core/test_qlaw.cpp's tolerances).
   const BatchFile bf = load_batch_file(kExample);
   const BatchRunResult r = run_batch(bf, 2);
   const BatchCaseOutput& nominal = by_name(r, "qlaw-nominal");
@@ -133,8 +132,8 @@ TEST(BatchCommand, GtoGeoNominalIsBitForBitTheCppSystem) {
               simd.y[6]);
   RecordProperty("tof_TU", std::to_string(nominal.result.tof_s));
   EXPECT_EQ(nominal.status, "converged");
-  EXPECT_LE(nominal.result.tof_s, 108.38 + 0.005);
-  EXPECT_GE(nominal.result.tof_s, 108.38 - 0.0436 - 0.005);
+  EXPECT_NEAR(nominal.result.tof_s / 107.82, 1.0, 0.02);   // pyqlaw, issue: 2 %
+  EXPECT_NEAR(nominal.result.y[6] / 0.82246, 1.0, 0.003);  // pyqlaw, issue: 0.3 %
 
   // Recording changes nothing of the flight (same prototype but for the samples, its own group).
   const BatchCaseOutput& rec = by_name(r, "qlaw-nominal-recorded");
