@@ -36,10 +36,14 @@
 // estimated from the command's change over the segment (hold_error), stays below hold_tol times
 // the circular speed;
 // a segment over it is flown again shorter (at most hold_step_rad, at least hold_min_step_rad).
-// Without it a segment near the apoapsis of an eccentric orbit at high thrust lasts long enough
-// to move a by several percent under one command (tests/core/test_held_engine.cpp: at 1e-2 m/s^2
-// on the gto-geo GTO, fixed 2.5 deg segments never converge; with the error control the final
-// mass is within 0.03 % of the adaptive flight).
+// Under the error control the scheme is also second order in the segment length: the accepted
+// segment is flown again with the direction varying linearly in L from its start's command to
+// its end's, and a mode switch inside it is located on the segment itself (the law's switching
+// function, Illinois) rather than by linear interpolation, which on coast arcs was the largest
+// error. Without error control a segment near the apoapsis of an eccentric orbit at high thrust
+// lasts long enough to move a by several percent under one command (tests/core/test_held_engine.cpp:
+// at 1e-2 m/s^2 on the gto-geo GTO, fixed 2.5 deg segments never converge; with the error control
+// final mass and time of flight are within 0.05 % of the adaptive flight).
 // Stops: the time limit is met exactly by shortening the last segment, and the terminal
 // conditions (altitude floor, empty tank, convergence) are located inside the segment where
 // their function changes sign (Illinois on the segment's length; the earliest wins), so a lane
@@ -53,6 +57,7 @@
 
 #include "core/integrators/events.hpp"
 #include "core/integrators/rk_engine.hpp"
+#include "core/math/vec3.hpp"
 
 namespace lotus::ode {
 
@@ -229,6 +234,34 @@ class HeldEngine {
       const T grow = select(err > T(0.0),
                             lm::clamp(0.9 * lm::sqrt(tol / select(err > T(0.0), err, T(1.0))), T(0.2), T(2.0)), T(2.0));
       h_next_ = select(act, lm::clamp(h_try * grow, h_min, h_max), h_next_);
+      // Second order in the segment length: the segment just accepted (flown under u0 held, a
+      // left-endpoint rule whose error is the first-order term hold_error estimates) is flown again
+      // with the direction varying linearly in L from u0 to the command at its end, u1 (a
+      // trapezoidal rule for the control: its local error is O(h^3), so the global error falls as
+      // h^2, where holding u0 gives h). Every later re-flight of this segment (the switch split,
+      // the stops) uses the same line. A lane whose segment was shortened to its end time keeps
+      // the held flight (that one segment's time is met exactly).
+      line_on_ = true;
+      const T inv_h = T(1.0) / select(h_seg > T(0.0), h_seg, T(1.0));
+      line_d0_ = u0.dir_ric;
+      line_slope_ = {(u1.dir_ric.x - u0.dir_ric.x) * inv_h, (u1.dir_ric.y - u0.dir_ric.y) * inv_h,
+                     (u1.dir_ric.z - u0.dir_ric.z) * inv_h};
+      line_l0_ = y_[5];
+      const M redo = act && (t1 < t_end_ - t_tol);
+      line_slope_ = {select(redo, line_slope_.x, T(0.0)), select(redo, line_slope_.y, T(0.0)),
+                     select(redo, line_slope_.z, T(0.0))};
+      if (any(redo)) {
+        Y yc;
+        T tc, cc, sc;
+        segment(redo, t_, y_, cos_l_, sin_l_, u0, h_seg, yc, tc, cc, sc);
+        detail::merge<T, N>(redo, yc, y1);
+        t1 = select(redo, tc, t1);
+        c1 = select(redo, cc, c1);
+        s1 = select(redo, sc, s1);
+        Vec<T, NT> gc;
+        terminal_all(t1, y1, c1, s1, gc);
+        for (int e = 0; e < NT; ++e) g[e] = select(redo, gc[e], g[e]);
+      }
     }
     // The command at the segment's end (the next segment's start) is u1. Where a mode flipped
     // inside the segment, its switching function's zero is placed by linear interpolation in L,
@@ -249,6 +282,7 @@ class HeldEngine {
         theta = select(flip[j], lm::min(theta, th), theta);
       }
       const M split = act && (theta <= T(1.0));
+      if (control && any(split)) theta = refine_switch(split, flip, u0, u1, h_seg, theta);
       if (any(split)) {
         const T h1 = select(split, theta * h_seg, T(0.0));
         Y ya;
@@ -370,6 +404,7 @@ class HeldEngine {
     }
     finish(ok && !done && reached_end, Outcome::time_limit);
     finish(active_ && (steps_ >= T(static_cast<double>(set_.max_steps))), Outcome::step_limit);
+    line_on_ = false;
   }
 
   /// Dense output of the last segment in time (theta in [0, 1] over [t_prev, t]).
@@ -455,7 +490,11 @@ class HeldEngine {
         const T sl = s0 * rot.c + c0 * rot.s;
         Y ys = zs;
         ys[5] = l_stage;
-        dz_dl(zs[5], ys, cl, sl, u, k[i]);
+        if (line_on_) {
+          dz_dl(zs[5], ys, cl, sl, on_line(u, l_stage), k[i]);
+        } else {
+          dz_dl(zs[5], ys, cl, sl, u, k[i]);
+        }
         ++fevals_;
       });
       for (int q = 0; q < N; ++q) {
@@ -578,6 +617,72 @@ class HeldEngine {
     }
   }
 
+  /// Under the error control, the zero of the first switch to flip (the linear estimate theta in
+  /// the segment's fraction) found on the segment itself: Illinois (Dowell & Jarratt 1971) on the
+  /// switching function of the law at the segment flown to a fraction x, bracketed by the
+  /// segment's ends (where its signs differ), to 1e-10 of the segment. The linear estimate
+  /// misplaces a switch by O(h^2) of the curvature of the switching function; on coast arcs that
+  /// is the held scheme's largest error (measured on gto-geo at 1e-2 m/s^2 with the law's direction
+  /// at every stage: 2.5 deg segments -20 % in time of flight, 0.1 deg still -0.02 %).
+  T refine_switch(const M& split, const std::array<M, 3>& flip, const Hold& u0, const Hold& u1, const T& h_seg,
+                  const T& theta0) {
+    // the switch refined: the first of the linear estimates (lowest j on a tie)
+    T jsel = T(-1.0);
+    for (int j = 2; j >= 0; --j) {
+      const T den = u0.sw[j] - u1.sw[j];
+      const T thj = lm::clamp(u0.sw[j] / select(den != T(0.0), den, T(1.0)), T(0.0), T(1.0));
+      jsel = select(split && flip[j] && (thj == theta0), T(double(j)), jsel);
+    }
+    auto pick = [&](const Hold& u) {
+      return select(jsel == T(0.0), u.sw[0], select(jsel == T(1.0), u.sw[1], u.sw[2]));
+    };
+    T x_lo = T(0.0), f_lo = pick(u0), x_hi = T(1.0), f_hi = pick(u1), side = T(0.0);
+    // f_lo has the start's sign; sign-normalise so that f > 0 before the zero
+    const T sgn = select(f_lo >= T(0.0), T(1.0), T(-1.0));
+    f_lo = f_lo * sgn;
+    f_hi = f_hi * sgn;
+    M open = split && (f_hi < T(0.0));
+    T x = theta0;
+    for (int it = 0; it < 40 && any(open); ++it) {
+      const T den = f_lo - f_hi;
+      T xc = x_lo + f_lo * (x_hi - x_lo) / select(den > T(0.0), den, T(1.0));
+      xc = select(open, lm::clamp(xc, x_lo, x_hi), x);
+      Y yc;
+      T tc, cc, sc;
+      segment(open, t_, y_, cos_l_, sin_l_, u0, xc * h_seg, yc, tc, cc, sc);
+      Vec<T, 3> gc;
+      const Hold uc = sys_.hold(tc, yc, cc, sc, gc);
+      const T fc = pick(uc) * sgn;
+      const M high = open && (fc > T(0.0));
+      const M low = open && !high;
+      f_hi = select(high && (side > T(0.0)), f_hi * 0.5, f_hi);
+      f_lo = select(low && (side < T(0.0)), f_lo * 0.5, f_lo);
+      x_lo = select(high, xc, x_lo);
+      f_lo = select(high, fc, f_lo);
+      x_hi = select(low, xc, x_hi);
+      f_hi = select(low, fc, f_hi);
+      side = select(high, T(1.0), select(low, T(-1.0), side));
+      x = select(open, x_hi, x);
+      open = open && (x_hi - x_lo > T(1e-10)) && (fc != T(0.0));
+    }
+    return select(split, x, theta0);
+  }
+
+  /// u with the direction of the segment's line at true longitude l (second-order control, see
+  /// step()): d0 + (l - L0) slope, normalised; where that sum is short (the command turns by more
+  /// than ~120 deg over the segment: a jump, which no interpolation resolves) u's own direction.
+  Hold on_line(const Hold& u, const T& l) const {
+    Hold v = u;
+    const T x = l - line_l0_;
+    const Vec3<T> d{line_d0_.x + x * line_slope_.x, line_d0_.y + x * line_slope_.y, line_d0_.z + x * line_slope_.z};
+    const T n = lm::sqrt(d.x * d.x + d.y * d.y + d.z * d.z);
+    const M good = n > T(0.5);
+    const T inv = T(1.0) / select(good, n, T(1.0));
+    v.dir_ric = {select(good, d.x * inv, u.dir_ric.x), select(good, d.y * inv, u.dir_ric.y),
+                 select(good, d.z * inv, u.dir_ric.z)};
+    return v;
+  }
+
   static void merge_hold(const M& m, const Hold& src, Hold& dst) {
     dst.dir_ric.x = select(m, src.dir_ric.x, dst.dir_ric.x);
     dst.dir_ric.y = select(m, src.dir_ric.y, dst.dir_ric.y);
@@ -597,6 +702,11 @@ class HeldEngine {
   T steps_{};
   Hold hold_{}, hold_last_{};
   T h_next_{}, rejected_{};  ///< the lane's next segment length (rad) and its rejected segments
+  /// The segment's command line (second-order control under the error control): on while a
+  /// step re-flies its accepted segment; direction d0 at L0, slope per radian of L.
+  bool line_on_ = false;
+  Vec3<T> line_d0_{}, line_slope_{};
+  T line_l0_{};
   long fevals_ = 0;
   Outcome outcome_[W];
   HeldDense<T, N> dense_{};

@@ -61,6 +61,14 @@ struct Flight {
   long segments;
 };
 
+/// The adaptive reference's largest step (TU): the adaptive engine finds an event where its
+/// function has changed sign between two step ends, so a thrust arc shorter than a step (a coast
+/// switch that grazes above its band) is stepped over. Measured on the 1e-2 m/s^2 transfer below:
+/// unbounded steps give a time of flight of 48.29 TU at rtol 1e-10 and 48.54 at 1e-13 (it creeps
+/// with the tolerance); steps of at most 0.005 TU (0.3 deg of GEO) give 50.7032 at both 1e-10 and
+/// 1e-12, which the held scheme with 0.01 deg segments and the law at every stage reproduces
+/// (50.709). With 0.02 TU: 48.81.
+constexpr double kAdaptiveHmax = 0.005;
 /// The error control's tolerance these tests fly with (ode::Settings::hold_tol).
 constexpr double kHoldTol = 1e-6;
 /// Held-scheme settings: segments of step_deg at most; the error control at kHoldTol unless
@@ -145,20 +153,18 @@ TEST(HeldEngine, FourthOrderInTheSegmentLength) {
 
 TEST(HeldEngine, GtoToGeoQLawConvergesToTheAdaptiveScheme) {
   // Reference: the same law flown by the adaptive scheme (DOP853 at 1e-10 on the Cartesian
-  // state, the law at every stage, coasting switches as events with the 1e-3 band), flown here.
-  // The held scheme's only approximation is the control's discretisation, so as the segment
-  // shrinks it must land on the adaptive flight: with the law at each stage and switches located,
-  // 0.5 deg segments at most: final mass within 0.03 % and time of flight within 1 % (measured
-  // -0.011 % and -0.10 %; fixed 0.5 deg segments before the error control: -0.009 % and -0.05 %).
+  // state, the law at every stage, coasting switches as events with the 1e-3 band), flown here
+  // with steps of at most kAdaptiveHmax (see there). The held scheme's only approximation is the
+  // control's discretisation, so as the segment shrinks it must land on the adaptive flight: with
+  // the law at each stage, 0.5 deg segments at most: final mass and time of flight within 0.1 %
+  // (the guidance issue's tolerance; measured -0.012 % and +0.06 %).
   // The benchmark setting (segments of 2.5 deg at most, direction held, switches located) with
-  // the error control at hold_tol = 1e-6: final mass within 0.1 % (the guidance issue's
-  // tolerance; measured -0.026 %, 8,578 segments; fixed 2.5 deg segments gave -0.22 %, 2,965); the
-  // time of flight within 1.5 revolutions of the final orbit (9.4 TU): which revolution first
-  // finds all five elements inside 1e-3 is decided by the end game (measured +3.5 TU, +3.0 %;
-  // fixed 2.5 deg: -7.2 TU; hold_tol = 1e-7: +0.15 % with 30,818 segments).
-  // Fixed 5 deg segments (hold_tol = 0) are shown not to converge (propellant exhausted in a
-  // limit cycle of the end game); with the error control the same 5 deg cap converges (measured
-  // mass -0.021 %, time of flight +2.8 %).
+  // the error control at hold_tol = 1e-6: final mass and time of flight within 0.1 % (measured
+  // -0.017 % and +0.05 %, 8,023 segments; before the second-order command, the coasting band and
+  // the located switches of the error control: -0.026 % and +3.0 %; fixed 2.5 deg segments give
+  // -0.22 % and -6 %). Fixed 5 deg segments (hold_tol = 0) are shown not to converge (propellant
+  // exhausted in a limit cycle of the end game); with the error control the same 5 deg cap
+  // converges within 0.1 % (measured mass -0.020 %, time of flight +0.02 %).
   auto csys = GuidedSystem<double, QLaw>();
   csys.forces.gravity = {GravityModel{1.0, 0.0, {}}, 0};
   csys.law = QLaw(gto_geo_config());
@@ -168,6 +174,7 @@ TEST(HeldEngine, GtoToGeoQLawConvergesToTheAdaptiveScheme) {
   csys.altitude_floor_km = 0.05;
   ode::Settings as;
   as.rtol = as.atol = 1e-10;
+  as.h_max = kAdaptiveHmax;
   ode::Engine<ode::Dop853, GuidedSystem<double, QLaw>, double> ref(csys, as);
   ref.start(0.0, csys.initial_state(keplerian_to_cartesian(kGto0, 1.0), 1.0), 1000.0);
   ref.run();
@@ -185,14 +192,15 @@ TEST(HeldEngine, GtoToGeoQLawConvergesToTheAdaptiveScheme) {
                 std::string(to_string(f->outcome)).c_str(), f->tof, 100 * (f->tof / tof_ref - 1), f->mass,
                 100 * (f->mass / m_ref - 1), f->segments);
   EXPECT_EQ(fine.outcome, Outcome::converged);
-  EXPECT_NEAR(fine.mass / m_ref, 1.0, 3e-4);
-  EXPECT_NEAR(fine.tof / tof_ref, 1.0, 0.01);
+  EXPECT_NEAR(fine.mass / m_ref, 1.0, 1e-3);
+  EXPECT_NEAR(fine.tof / tof_ref, 1.0, 1e-3);
   EXPECT_EQ(bench.outcome, Outcome::converged);
   EXPECT_NEAR(bench.mass / m_ref, 1.0, 1e-3);
-  EXPECT_NEAR(bench.tof, tof_ref, 1.5 * two_pi);
+  EXPECT_NEAR(bench.tof / tof_ref, 1.0, 1e-3);
   EXPECT_EQ(coarse.outcome, Outcome::propellant_exhausted);
   EXPECT_EQ(coarse_ec.outcome, Outcome::converged);
   EXPECT_NEAR(coarse_ec.mass / m_ref, 1.0, 1e-3);
+  EXPECT_NEAR(coarse_ec.tof / tof_ref, 1.0, 1e-3);
 }
 
 TEST(HeldEngine, DagGtoToGeoCase10) {
@@ -267,10 +275,11 @@ TEST(HeldEngine, HighThrustEccentricTransferWithErrorControlAgreesWithTheAdaptiv
   // 2.5 deg segments (hold_tol = 0): a segment near apoapsis lasts long enough to move a by
   // several percent under one held command, and the flight never converges (measured: propellant
   // exhausted at 116 TU). With the error control (hold_tol = 1e-6): converged, final mass
-  // within 0.1 % of the adaptive flight (the guidance issue's tolerance; measured propellant
-  // +0.022 %, final mass -0.005 %). Time of flight: measured +11.3 % (5.5 TU; 1e-7 gives +5.8 %,
-  // 1e-8 +5.2 %: the end game, not the held command, decides it), checked here against 1.5 final
-  // revolutions as in GtoToGeoQLawConvergesToTheAdaptiveScheme.
+  // within 0.1 % of the adaptive flight (stepped at most kAdaptiveHmax) in final mass, propellant
+  // and time of flight (the guidance issue's tolerance; measured final mass -0.005 %, propellant
+  // +0.024 %, time of flight +0.05 %, 6,225 segments). Before the coasting band, the located
+  // switches and the second-order command of the error control: time of flight +11.3 % against
+  // the unbounded-step adaptive flight, +6.5 % against this one.
   auto csys = GuidedSystem<double, QLaw>();
   csys.forces.gravity = {GravityModel{1.0, 0.0, {}}, 0};
   csys.law = QLaw(gto_geo_config());
@@ -280,6 +289,7 @@ TEST(HeldEngine, HighThrustEccentricTransferWithErrorControlAgreesWithTheAdaptiv
   csys.altitude_floor_km = 0.05;
   ode::Settings as;
   as.rtol = as.atol = 1e-10;
+  as.h_max = kAdaptiveHmax;
   ode::Engine<ode::Dop853, GuidedSystem<double, QLaw>, double> ref(csys, as);
   ref.start(0.0, csys.initial_state(keplerian_to_cartesian(kGto0, 1.0), 1.0), 1000.0);
   ref.run();
@@ -305,7 +315,7 @@ TEST(HeldEngine, HighThrustEccentricTransferWithErrorControlAgreesWithTheAdaptiv
   ASSERT_EQ(ec.outcome, Outcome::converged);
   EXPECT_NEAR((1.0 - ec.mass) / p_ref, 1.0, 1e-3);
   EXPECT_NEAR(ec.mass / ref.y()[6], 1.0, 1e-3);
-  EXPECT_NEAR(ec.tof, ref.t(), 1.5 * two_pi);
+  EXPECT_NEAR(ec.tof / ref.t(), 1.0, 1e-3);
 }
 
 TEST(HeldEngine, EmptyTankAndTargetAreLocatedInsideASegment) {
