@@ -298,13 +298,13 @@ class QLaw {
   /// fixed F). Not normalised (command() scales it before normalising).
   template <class T>
   Vec3<T> d_vector(const QLawElements<T>& oe) const {
-    return d_at(parts(oe, value(oe), false), oe.cos_l, oe.sin_l);
+    return d_at(parts(oe, value(oe), cfg_.weights, false), oe.cos_l, oe.sin_l);
   }
 
   /// Effectivities at the state over the configured longitude grid (coasting.samples points).
   template <class T>
   qlaw_detail::Effectivity<T> effectivity(const QLawElements<T>& oe) const {
-    const Parts<T> c = parts(oe, value(oe));
+    const Parts<T> c = parts(oe, value(oe), cfg_.weights);
     return effectivity(c, d_at(c, oe.cos_l, oe.sin_l));
   }
 
@@ -317,7 +317,7 @@ class QLaw {
                                   const U& thr_rel, const std::array<G, 4>& tg) const {
     const QLawElements<T> oe = elements(s);
     const qlaw_detail::QValue<T> qv = value(oe, w, tg);
-    const Parts<T> c = parts(oe, qv);
+    const Parts<T> c = parts(oe, qv, w);
     const Vec3<T> d = d_at(c, oe.cos_l, oe.sin_l);
     GuidanceCommand<T> out;
     mask_t<T> ok;
@@ -332,7 +332,7 @@ class QLaw {
   template <class T, class W, class G>
   Vec3<T> direction_with(const CartesianState<T>& s, const std::array<W, 5>& w, const std::array<G, 4>& tg) const {
     const QLawElements<T> oe = elements(s);
-    const Parts<T> c = parts(oe, value(oe, w, tg));
+    const Parts<T> c = parts(oe, value(oe, w, tg), w);
     mask_t<T> ok;
     return qlaw_detail::descent_direction(d_at(c, oe.cos_l, oe.sin_l), ok);
   }
@@ -341,10 +341,13 @@ class QLaw {
   template <class T>
   struct Parts {
     T ga, gf, gg, gh, gk, f, g, h, k;
+    T plane;  ///< 1, or 0 where the plane is free (W_h = W_k = 0): no cross-track thrust (d_at)
   };
 
-  template <class T>
-  Parts<T> parts(const QLawElements<T>& oe, const qlaw_detail::QValue<T>& qv, bool normalise = true) const {
+  /// w: the weights in effect (the configuration's or the lane's), for the plane-free test.
+  template <class T, class W>
+  Parts<T> parts(const QLawElements<T>& oe, const qlaw_detail::QValue<T>& qv, const std::array<W, 5>& w,
+                 bool normalise = true) const {
     const double mu = cfg_.mu_km3_s2;
     const T p = oe.a_km * (1.0 - (oe.f * oe.f + oe.g * oe.g));
     const T sq = lm::sqrt(p * (1.0 / mu));
@@ -364,17 +367,26 @@ class QLaw {
             oe.f,
             oe.g,
             oe.h,
-            oe.k};
+            oe.k,
+            select((T(w[3]) == T(0.0)) && (T(w[4]) == T(0.0)), T(0.0), T(1.0))};
   }
 
   /// D at longitude (cos L, sin L) = sum_oe (dQ/doe) (row oe of Gauss's matrix).
+  /// Plane free (W_h = W_k = 0, c.plane = 0): D_C = 0. Besides the h, k rows, D_C has the
+  /// cross-track terms of the f and g rows, (gg f - gf g)(h sin L - k cos L) / w: cross-track
+  /// thrust tilts the plane and with it the equinoctial frame in which f and g are measured, so
+  /// the law would steer the eccentricity vector's components by turning the plane, with nothing
+  /// to hold the plane back; the term grows with tan(i/2) and runs away with an eccentric target
+  /// (tests/core/test_qlaw.cpp QLawPlaneFree: i from 0.57 to 8.4 deg under J2 before this). A
+  /// weight of 0 means "not driven": with no cross-track thrust, dh/dt = dk/dt = 0 in the Gauss
+  /// equations (two-body: the plane is fixed exactly).
   template <class T, class U>
   static Vec3<T> d_at(const Parts<T>& c, const U& cl, const U& sl) {
     const T w = 1.0 + c.f * cl + c.g * sl;
     const T iw = 1.0 / w;
     const T dr = c.ga * (c.f * sl - c.g * cl) + c.gf * sl - c.gg * cl;
     const T di = c.ga * w + (c.gf * ((w + 1.0) * cl + c.f) + c.gg * ((w + 1.0) * sl + c.g)) * iw;
-    const T dc = ((c.gg * c.f - c.gf * c.g) * (c.h * sl - c.k * cl) + c.gh * cl + c.gk * sl) * iw;
+    const T dc = c.plane * ((c.gg * c.f - c.gf * c.g) * (c.h * sl - c.k * cl) + c.gh * cl + c.gk * sl) * iw;
     return {dr, di, dc};
   }
 

@@ -271,6 +271,7 @@ class QLawKeplerian {
   template <class T>
   struct Parts {
     T ca, ge, gw, gi, go, p, e, cw, sw, ci;  // gradient folded into Gauss's coefficients
+    double plane;  ///< 1, or 0 where the plane is free (W_i = W_raan = 0): no cross-track thrust
   };
 
   template <class T>
@@ -293,10 +294,13 @@ class QLawKeplerian {
             oe.e,
             oe.cos_w,
             oe.sin_w,
-            oe.cos_i};
+            oe.cos_i,
+            cfg_.weights[2] == 0.0 && cfg_.weights[3] == 0.0 ? 0.0 : 1.0};
   }
 
-  /// D at true anomaly (cos th, sin th).
+  /// D at true anomaly (cos th, sin th). Plane free (W_i = W_raan = 0): D_C = 0, as in the
+  /// equinoctial law (qlaw.hpp d_at): the argp row's cross-track term (the node line turns with
+  /// the plane) would otherwise steer argp by tilting the plane, which nothing holds back.
   template <class T, class U>
   static Vec3<T> d_at(const Parts<T>& c, const U& ct, const U& st) {
     const T w = 1.0 + c.e * ct;  // p / r
@@ -304,7 +308,7 @@ class QLawKeplerian {
     const T cu = ct * c.cw - st * c.sw, su = st * c.cw + ct * c.sw;
     const T dr = c.ca * c.e * st + c.ge * c.p * st - c.gw * c.p * ct;
     const T di = c.ca * w + c.ge * ((c.p + r) * ct + r * c.e) + c.gw * (c.p + r) * st;
-    const T dc = r * (c.gi * cu + c.go * su);
+    const T dc = c.plane * r * (c.gi * cu + c.go * su);
     return {dr, di, dc};
   }
 

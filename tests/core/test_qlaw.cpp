@@ -16,6 +16,7 @@
 #include "core/guidance/qlaw.hpp"
 #include "core/dynamics/guided_system.hpp"
 #include "core/guidance/qlaw_keplerian.hpp"
+#include "core/integrators/held_engine.hpp"
 #include "core/maneuvers/impulsive.hpp"
 #include "core/propulsion/thruster.hpp"
 
@@ -983,4 +984,105 @@ TEST(QLawDirection, DirectionAloneEqualsTheCommandsDirection) {
     EXPECT_EQ(a.y, b.y);
     EXPECT_EQ(a.z, b.z);
   }
+}
+
+// ---- plane free: weights of 0 on h and k mean "not driven" -----------------------------------
+
+namespace {
+/// A plane-free raise (W_h = W_k = 0) to an eccentric target, a = 7000 -> 11000 km, e = 0.01 ->
+/// 0.2 with its periapsis at raan + argp = 1 rad, 0.5 N on 100 kg (Isp 1500 s), on the held
+/// scheme (2.5 deg segments, hold_tol 1e-6); J2 on when j2 (vallado's field to degree 2).
+Outcome plane_free_raise(double i0_rad, bool j2, double t_end_s, Keplerian<double>& k_start, Keplerian<double>& k_end) {
+  const double mu = kMuEarth;
+  QLawConfig c;
+  c.mu_km3_s2 = mu;
+  c.target = {11000.0, 0.2 * std::cos(1.0), 0.2 * std::sin(1.0), 0.0, 0.0, 0.0};
+  c.weights = {1.0, 1.0, 1.0, 0.0, 0.0};
+  c.tolerances = {10.0, 1e-3, 1e-3, 1e-3, 1e-3};
+  GuidedSystem<double, QLaw, Formulation::mee> sys;
+  sys.forces.gravity = {vallado, j2 ? 2 : 0};
+  sys.law = QLaw(c);
+  sys.thrust_n = 0.5;
+  sys.mdot_kg_s = 0.5 / (1500.0 * lotus::g0_m_s2);
+  sys.dry_mass_kg = 50.0;
+  sys.altitude_floor_km = 100.0;
+  k_start = {7000.0, 0.01, i0_rad, 0.3, 0.2, 0.1};
+  ode::Settings st;
+  st.hold_step_rad = 2.5 * std::numbers::pi / 180.0;
+  st.hold_tol = 1e-6;
+  ode::HeldEngine<ode::Rk4, decltype(sys), double> eng(sys, st);
+  eng.start(0.0, sys.initial_state(keplerian_to_cartesian(k_start, mu), 100.0), t_end_s);
+  eng.run();
+  k_end = cartesian_to_keplerian(sys.cartesian(eng.y()), mu);
+  return eng.outcome();
+}
+}  // namespace
+
+TEST(QLawPlaneFree, ZeroPlaneWeightsLeaveTheInclinationAlone) {
+  // With W_h = W_k = 0 the law must not thrust out of the plane: D_C also carries the f, g rows'
+  // cross-track terms (the equinoctial frame turns with the plane), which before this fix steered
+  // the eccentricity vector by tilting the plane (measured on this case: two-body, i from 0.570 to
+  // 0.797 deg; with J2, 0.570 to 8.44 deg; the guidance issue's 6U case went from 0.57 to 38 deg).
+  // Two-body: with no cross-track thrust the Gauss equations give dh/dt = dk/dt = 0 exactly (Betts
+  // 2010, eq. 6.37), so i is constant to rounding: bound 1e-12 rad.
+  const double deg = std::numbers::pi / 180.0;
+  for (double i0 : {0.57 * deg, 20.0 * deg}) {
+    Keplerian<double> k0, kf;
+    const Outcome o = plane_free_raise(i0, false, 30 * 86400.0, k0, kf);
+    std::printf("plane free, two-body, i0 %.2f deg: %s, a %.1f km, e %.4f, i %.12f deg (delta %.2e rad)\n", i0 / deg,
+                std::string(to_string(o)).c_str(), kf.a_km, kf.e, kf.i / deg, kf.i - i0);
+    EXPECT_EQ(o, Outcome::converged);
+    EXPECT_LE(std::abs(kf.i - i0), 1e-12);
+  }
+  // J2 (five days of the raise): no cross-track thrust and no secular J2 rate of i (Kozai 1959),
+  // so the osculating i moves only by J2's short-period terms, delta_i = (3 J2 Re^2 / (8 p^2))
+  // sin 2i [cos 2u + e cos(f + 2 argp) + (e / 3) cos(3 f + 2 argp)] (Kozai 1959, first order);
+  // two osculating values differ by at most twice its largest amplitude on the way: bound
+  // 2 (3 J2 Re^2 / (8 p_min^2)) |sin 2i| (1 + 4 e_max / 3), p_min the start's p, e_max = 0.25.
+  for (double i0 : {0.57 * deg, 20.0 * deg}) {
+    Keplerian<double> k0, kf;
+    plane_free_raise(i0, true, 5 * 86400.0, k0, kf);
+    const double p0 = k0.a_km * (1.0 - k0.e * k0.e);
+    const double ratio = vallado.re_km / p0;
+    const double bound =
+        2.0 * 3.0 * vallado.j[2] * ratio * ratio / 8.0 * std::abs(std::sin(2.0 * i0)) * (1.0 + 1.0 / 3.0);
+    std::printf("plane free, J2, i0 %.2f deg: a %.1f km, e %.4f, |delta i| %.3e rad (bound %.3e)\n", i0 / deg, kf.a_km,
+                kf.e, std::abs(kf.i - i0), bound);
+    EXPECT_LE(std::abs(kf.i - i0), bound);
+  }
+}
+
+TEST(QLawPlaneFree, NoCrossTrackThrustFromEitherLawWhenThePlaneIsFree) {
+  // Both laws, plane free (equinoctial W_h = W_k = 0; classical W_i = W_raan = 0, with argp
+  // weighted, whose row has a cross-track term), at 200 random states (a 7000..40000 km,
+  // e 0..0.7, i 1..80 deg): the command's cross-track component is exactly 0 (tolerance 0), and
+  // with the plane weighted it is not (the test can fail both ways).
+  std::mt19937_64 rng(2024);
+  std::uniform_real_distribution<double> ua(7000.0, 40000.0), ue(0.0, 0.7), ui(1.0, 80.0), uang(0.0, two_pi);
+  QLawConfig qc;
+  qc.mu_km3_s2 = kMuEarth;
+  qc.target = {26000.0, 0.3, 0.1, 0.0, 0.0, 0.0};
+  qc.weights = {1.0, 1.0, 1.0, 0.0, 0.0};
+  QLawKeplerianConfig kc;
+  kc.mu_km3_s2 = kMuEarth;
+  kc.target = {26000.0, 0.3, 0.2, 0.5, 1.0, 0.0};
+  kc.weights = {1.0, 1.0, 0.0, 0.0, 1.0};
+  const QLaw free_q(qc);
+  const QLawKeplerian free_k(kc);
+  qc.weights[3] = qc.weights[4] = 1.0;
+  kc.weights[2] = 1.0;
+  const QLaw tied_q(qc);
+  const QLawKeplerian tied_k(kc);
+  double worst = 0.0, tied_min = 1.0;
+  for (int n = 0; n < 200; ++n) {
+    const Keplerian<double> k{ua(rng), ue(rng), ui(rng) * std::numbers::pi / 180.0, uang(rng), uang(rng), uang(rng)};
+    const CartesianState<double> s = keplerian_to_cartesian(k, kMuEarth);
+    worst = std::max({worst, std::abs(free_q.command(s, 100.0, 1e-7).dir_ric.z),
+                      std::abs(free_k.command(s, 100.0, 1e-7).dir_ric.z)});
+    tied_min = std::min({tied_min, std::abs(tied_q.command(s, 100.0, 1e-7).dir_ric.z) +
+                                       std::abs(tied_k.command(s, 100.0, 1e-7).dir_ric.z)});
+  }
+  std::printf("plane free: largest |u_C| %.1e over 200 states (plane weighted: smallest %.1e)\n", worst, tied_min);
+  EXPECT_EQ(worst, 0.0);
+  EXPECT_GT(tied_min, 0.0);
 }
