@@ -35,3 +35,10 @@ if(LOTUS_SLURMCTLD)
     ${PROJECT_SOURCE_DIR} ${PROJECT_BINARY_DIR}/test_store_slurm)
   set_tests_properties(store_slurm PROPERTIES LABELS slurm TIMEOUT 400 RUN_SERIAL TRUE)
 endif()
+
+# studies/report_html: `lotus report` pages rendered by headless Chromium (Debian's chromium) and
+# their DOM checked against the folders' files (tests/studies/report_chromium.py). It fails, never
+# skips, when chromium is missing.
+add_test(NAME report_chromium COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/studies/report_chromium.py
+  $<TARGET_FILE:lotus> ${PROJECT_SOURCE_DIR} ${PROJECT_BINARY_DIR}/test_report_chromium)
+set_tests_properties(report_chromium PROPERTIES LABELS browser TIMEOUT 600)

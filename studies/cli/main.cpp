@@ -18,6 +18,7 @@
 #include "studies/pareto/pareto_cli.hpp"
 #include "studies/pareto/pareto_command.hpp"
 #include "studies/report/plot_step.hpp"
+#include "studies/report_html/report_html.hpp"
 #include "studies/propagate/propagate_command.hpp"
 #include "studies/run/run_command.hpp"
 #include "studies/store/merge_command.hpp"
@@ -239,6 +240,17 @@ int main(int argc, char** argv) {
   mg->add_option("shards", merge.shard_dirs, "The shards' output folders")->required();
   mg->add_flag("--json", merge.json, "Print a JSON summary on stdout");
 
+  lotus::studies::report_html::ReportOptions rep;
+  auto* rp = app.add_subcommand("report",
+                                "Turn a command's output folder into one self-contained HTML page (figures embedded, "
+                                "tables, interactive fronts, summary, manifest, input text; studies/report_html/)");
+  rp->add_option("dir", rep.dir, "The output folder, e.g. results/debris_chase (it holds manifest.json)")->required();
+  rp->add_option("--out", rep.out_file, "The page (default: DIR/report.html)");
+  rp->add_flag("--overwrite", rep.overwrite, "Replace the page if it exists (without it an existing file is refused)");
+  rp->add_option("--max-rows", rep.max_table_rows, "Rows of a CSV shown in its table (the rest are counted)")
+      ->capture_default_str();
+  rp->add_flag("--json", rep.json, "Print one JSON object of what the page holds");
+
   std::string completion_shell;
   auto* comp = app.add_subcommand("completion", "Print a shell completion script: source <(lotus completion bash)");
   comp->add_option("shell", completion_shell, "The shell: bash")->required()->check(CLI::IsMember({"bash"}));
@@ -271,6 +283,7 @@ int main(int argc, char** argv) {
     }
     if (f->parsed()) lotus::studies::run_fidelity(fid, std::cout);
     if (mg->parsed()) return lotus::studies::merge_command(merge, std::cout, std::cerr);
+    if (rp->parsed()) return lotus::studies::report_html::report_command(rep, std::cout);
     if (ba->parsed()) {
       bat.program = argv[0];
       if (!bat_shard.empty()) bat.shard = lotus::studies::parse_shard(bat_shard, "lotus batch");
