@@ -73,7 +73,7 @@ summary { cursor: pointer; color: var(--accent); }
 .front { border: 1px solid var(--line); border-radius: 4px; padding: 8px 10px; margin: 10px 0; position: relative; }
 .front .controls { font-size: 13px; margin-bottom: 4px; }
 .front .controls select { margin: 0 10px 0 4px; font-size: 13px; }
-.front svg { display: block; max-width: 100%; height: auto; background: #fff; }
+.front svg { display: block; width: 100%; max-width: 980px; height: auto; background: #fff; }
 .front svg .axis line, .front svg .axis path { stroke: #8a93a3; }
 .front svg .grid line { stroke: #eceff4; }
 .front svg text { font-size: 11px; fill: #3c4556; }
