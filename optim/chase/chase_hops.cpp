@@ -509,6 +509,13 @@ ChasePlan fly_chase_plan(const ChaseStart& start, const ChaseConfig& config, con
   return plan;
 }
 
+std::vector<double> decision_vector(const ChasePlan& plan) {
+  std::vector<double> x;
+  for (std::size_t k = 1; k + 1 < plan.hold_m.size(); ++k) x.push_back(std::log(plan.hold_m[k]));
+  for (double d : plan.duration_s) x.push_back(d / plan.period_s);
+  return x;
+}
+
 ChasePlan solve_chase(const ChaseStart& start, const ChaseConfig& config, const ChaseSettings& s) {
   validate(config, s);
   require_positive(kWhere, "mu_km3_s2", start.mu_km3_s2);
@@ -524,7 +531,11 @@ ChasePlan solve_chase(const ChaseStart& start, const ChaseConfig& config, const 
   auto from = [&](int variant) {
     std::vector<double> ab(static_cast<std::size_t>(l.n_out), 0.0), co(static_cast<std::size_t>(l.n_in), 0.0);
     IpoptOptions io;
-    io.x0 = chase_initial_guess(config, s, variant);
+    io.x0 = variant < kStarts ? chase_initial_guess(config, s, variant) : s.warm_start;
+    if (variant == kStarts) {  // clamp the warm start into this problem's box
+      const Problem box = chase_cw_problem(config, s, n, f);
+      for (std::size_t k = 0; k < io.x0.size(); ++k) io.x0[k] = std::clamp(io.x0[k], box.lower()[k], box.upper()[k]);
+    }
     io.tol = 1e-7;
     io.constr_viol_tol = 1e-4;  // the rows are normalised: 2 cm of abort distance at R = 200 m
     io.max_iter = s.max_iter;
@@ -576,7 +587,11 @@ ChasePlan solve_chase(const ChaseStart& start, const ChaseConfig& config, const 
   // The problem has local optima and kinks (the drift's closest approach can jump from one
   // revolution to another): three starts, the cheapest accepted plan kept (else the first).
   ChasePlan best;
-  for (int variant = 0; variant < kStarts; ++variant) {
+  if (!s.warm_start.empty() && s.warm_start.size() != l.dim())
+    throw InputError(kWhere, "warm_start", std::to_string(s.warm_start.size()) + " entries",
+                     std::to_string(l.dim()) + " (the decision vector of this configuration)");
+  const int starts = kStarts + (s.warm_start.empty() ? 0 : 1);
+  for (int variant = 0; variant < starts; ++variant) {
     ChasePlan p = from(variant);
     if (variant == 0 || (p.accepted() && (!best.accepted() || p.dv_m_s < best.dv_m_s))) best = std::move(p);
   }

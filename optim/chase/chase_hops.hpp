@@ -71,6 +71,9 @@ struct ChaseSettings {
   double box_axis_tol_m = 0.01, box_off_axis_m = 0.01, box_speed_m_s = 1e-3;
   int max_iter = 300;   ///< Ipopt iterations per solve
   int print_level = 0;  ///< Ipopt's (0: silent)
+  /// An extra starting point tried after the kStarts ones (a decision vector, decision_vector of
+  /// an earlier plan: e.g. the optimum without the time bound when the bound is tightened).
+  std::vector<double> warm_start{};
 };
 
 /// The discrete choices.
@@ -149,6 +152,9 @@ double cw_min_distance_m(const Vec3<double>& r0_m, const Vec3<double>& v0_m_s, d
 /// (drag, SRP: each body's forces and mass at the debris's start state; gravity cancels): the
 /// constant forcing of the CW abort drift.
 double differential_in_track_m_s2(const ChaseStart& start);
+
+/// The decision vector of a plan (ln of the intermediate holds, durations in orbits).
+std::vector<double> decision_vector(const ChasePlan& plan);
 
 /// The plan for hold points and durations flown in the nonlinear model (no optimisation):
 /// burns re-targeted, abort drifts and corridor measured, the box checked.
