@@ -421,7 +421,8 @@ std::string markdown_html(std::string_view markdown, int heading_shift) {
       std::string quote;
       for (; i < lines.size() && trim(lines[i]).substr(0, 1) == ">"; ++i) {
         std::string_view q = trim(lines[i]).substr(1);
-        quote += (quote.empty() ? "" : " ") + markdown_inline(trim(q));
+        if (!quote.empty()) quote += ' ';
+        quote += markdown_inline(trim(q));
       }
       h += "<blockquote>" + quote + "</blockquote>\n";
     } else if (list_marker(line, ordered) > 0) {
@@ -438,7 +439,8 @@ std::string markdown_html(std::string_view markdown, int heading_shift) {
           item = markdown_inline(trim(l.substr(m)));
           ++i;
         } else if (!blank(l) && !is_heading(l, level, htext) && !starts_table(lines, i) && !is_fence(l)) {
-          item += " " + markdown_inline(trim(l));  // a continuation line of the item
+          item += ' ';  // a continuation line of the item
+          item += markdown_inline(trim(l));
           ++i;
         } else if (blank(l)) {
           // A blank line ends the list unless the next non-blank line is another item.
@@ -456,7 +458,8 @@ std::string markdown_html(std::string_view markdown, int heading_shift) {
       if (!item.empty()) h += "<li>" + item + "</li>\n";
       h += list_ordered ? "</ol>\n" : "</ul>\n";
     } else {
-      para += (para.empty() ? "" : "\n") + markdown_inline(trim(line));
+      if (!para.empty()) para += '\n';
+      para += markdown_inline(trim(line));
       ++i;
     }
   }

@@ -391,10 +391,17 @@ FrontAxes choose_front_axes(const std::vector<std::string>& header, const std::v
   if (a.y < 0) a.y = exact({"dv_m_s", "delta_v_m_s", "deorbit_dv_m_s"}, -1);
   a.x = exact({"tof_days", "tof_d", "tof_tu", "tof_s", "time_of_flight_days"}, a.y);
   if (a.x < 0) a.x = containing("tof", a.y);
-  for (std::size_t i = 0; a.x < 0 && i < numeric.size(); ++i)
-    if (numeric[i] != a.y) a.x = numeric[i];
-  for (std::size_t i = 0; a.y < 0 && i < numeric.size(); ++i)
-    if (numeric[i] != a.x) a.y = numeric[i];
+  // Else the first numeric columns that are not a row counter (a sweep's first parameter).
+  auto counter = [&](int k) {
+    const std::string n = name(k);
+    return n == "case" || n == "index" || n == "row" || n == "sn" || n == "generation";
+  };
+  for (int pass = 0; pass < 2; ++pass) {
+    for (std::size_t i = 0; a.x < 0 && i < numeric.size(); ++i)
+      if (numeric[i] != a.y && (pass == 1 || !counter(numeric[i]))) a.x = numeric[i];
+    for (std::size_t i = 0; a.y < 0 && i < numeric.size(); ++i)
+      if (numeric[i] != a.x && (pass == 1 || !counter(numeric[i]))) a.y = numeric[i];
+  }
   for (const char* n : {"law", "outcome", "status", "adaptive_outcome", "feasible"})
     for (int k : text_columns)
       if (a.color < 0 && name(k) == n) a.color = k;

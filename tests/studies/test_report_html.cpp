@@ -148,6 +148,13 @@ TEST(Fronts, AxesAreTheObjectives) {
   EXPECT_EQ(g.x, 0);
   EXPECT_EQ(g.y, 1);
   EXPECT_EQ(g.color, 5);
+  // A sweep (lotus sweep's sweep.csv): no time of flight; x is the first swept value, not the case
+  // counter.
+  const std::vector<std::string> sweep = {"case", "target.mass_kg", "thruster.isp_s", "status", "propellant_kg"};
+  const FrontAxes s = choose_front_axes(sweep, {0, 1, 2, 4}, {3});
+  EXPECT_EQ(s.x, 1);
+  EXPECT_EQ(s.y, 4);
+  EXPECT_EQ(s.color, 3);
   EXPECT_TRUE(is_front_csv("front_qlaw.csv"));
   EXPECT_TRUE(is_front_csv("eps_dag.csv"));
   EXPECT_TRUE(is_front_csv("sweep.csv"));
