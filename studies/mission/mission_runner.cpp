@@ -87,8 +87,9 @@ struct Mission {
   // ---- burns -------------------------------------------------------------------------------
   /// Applies and records an impulse. One smaller than the thruster's minimum impulse bit cannot
   /// be given: it is skipped (counted in the phase's notes), as a real controller's dead band
-  /// would; the closed loop then corrects later.
-  BurnRecord burn(Body& b, const Vec3<double>& dv_km_s, const std::string& label, PhaseResult& pr) {
+  /// would; the closed loop then corrects later. With `rec` the states just before and just after
+  /// it go into the history (two rows at the burn's time: the CCSDS OEM's segments meet there).
+  BurnRecord burn(Body& b, const Vec3<double>& dv_km_s, const std::string& label, PhaseResult& pr, bool rec = true) {
     BurnRecord r;
     if (b.mass_kg * norm(dv_km_s) * 1e3 < sc.thruster.min_impulse_bit_n_s) {
       ++skipped_below_mib;
@@ -100,7 +101,9 @@ struct Mission {
     r.dv_ric_m_s = to_ric(b.s, dv_km_s) * 1e3;
     r.dv_vnc_m_s = to_vnc(b.s, dv_km_s) * 1e3;
     r.dv_m_s = norm(dv_km_s) * 1e3;
+    if (rec) record(b);
     r.propellant_kg = apply_impulse(b, dv_km_s, exhaust_m_s);
+    if (rec) record(b);
     r.burn_s = r.propellant_kg * exhaust_m_s / sc.thruster.thrust_n;
     pr.burns.push_back(r);
     pr.dv_m_s += r.dv_m_s;
@@ -215,16 +218,16 @@ struct Mission {
       // the actual r1 and speed; with mean planning those of the mean orbit through the point).
       const auto [r1, v1] = effective_r_v(b);
       const double vp = std::sqrt(mu * (2.0 / r1 - 2.0 / (r1 + at)));
-      burn(b, (vp - v1) * unit(b.s.v_km_s), paper_labels ? "paper:1 Tangent-dV1" : "Tangent-dV1", pr);
+      burn(b, (vp - v1) * unit(b.s.v_km_s), paper_labels ? "paper:1 Tangent-dV1" : "Tangent-dV1", pr, rec);
       b = to_apse(b, 0, rec);
       const double dv2 = std::sqrt(mu / at) - std::sqrt(mu * (2.0 / at - 2.0 / (r1 + at)));
       const Vec3<double> rh = unit(b.s.r_km), hh = unit(cross(b.s.r_km, b.s.v_km_s));
       const Vec3<double> along = cross(hh, rh);
       if (mean_planning) {
-        burn(b, dv2 * along, paper_labels ? "paper:2 Tangent-dV2" : "Tangent-dV2", pr);
+        burn(b, dv2 * along, paper_labels ? "paper:2 Tangent-dV2" : "Tangent-dV2", pr, rec);
       } else {
         burn(b, std::sqrt(mu / norm(b.s.r_km)) * along - b.s.v_km_s,
-             paper_labels ? "paper:2 Tangent-dV2" : "Tangent-dV2", pr);
+             paper_labels ? "paper:2 Tangent-dV2" : "Tangent-dV2", pr, rec);
       }
       b = to_target_plane(b, rec);
       node_drift_note(b, pr);
@@ -232,7 +235,7 @@ struct Mission {
       const double vr = dot(b.s.v_km_s, r2);
       const double vh = norm(b.s.v_km_s - vr * r2);
       const Vec3<double> v_new = vr * r2 + vh * unit(cross(target_normal(b.t_s), r2));
-      burn(b, v_new - b.s.v_km_s, paper_labels ? "paper:3 Non-tangent-dV3" : "Non-tangent-dV3 (plane change)", pr);
+      burn(b, v_new - b.s.v_km_s, paper_labels ? "paper:3 Non-tangent-dV3" : "Non-tangent-dV3 (plane change)", pr, rec);
       return;
     }
     if (plane_change != "at-second-burn" && plane_change != "optimal-split")
@@ -251,11 +254,11 @@ struct Mission {
         theta > 1e-12 ? (std::sin(theta - split) * t_now + std::sin(split) * t_tgt) / std::sin(theta) : t_now;
     const double vp = std::sqrt(mu * (2.0 / r1 - 2.0 / (r1 + at)));
     burn(b, vp * unit(t_split) - b.s.v_km_s,
-         fmt::format("dV1 (Hohmann, {:.3f} deg of plane change)", split / rad_per_deg), pr);
+         fmt::format("dV1 (Hohmann, {:.3f} deg of plane change)", split / rad_per_deg), pr, rec);
     b = to_target_plane(b, rec);
     const Vec3<double> r2 = unit(b.s.r_km);
     burn(b, std::sqrt(mu / norm(b.s.r_km)) * unit(cross(target_normal(b.t_s), r2)) - b.s.v_km_s,
-         fmt::format("dV2 (circularise, {:.3f} deg of plane change)", (theta - split) / rad_per_deg), pr);
+         fmt::format("dV2 (circularise, {:.3f} deg of plane change)", (theta - split) / rad_per_deg), pr, rec);
   }
 
   // ---- chase -------------------------------------------------------------------------------
@@ -488,6 +491,7 @@ struct Mission {
     }
     pr.final_relative = relative_m(target->at(b.t_s), b.s);
     at_capture = b;
+    record(b);  // the chaser just before the join (the join moves it to the common centre of mass)
     join(b, pr);
   }
 
@@ -511,7 +515,7 @@ struct Mission {
     const auto [r, v] = effective_r_v(b);
     if (r_low >= r) throw PhaseFailure("the de-orbit altitude is above the current orbit");
     const double va = std::sqrt(mu * (2.0 / r - 2.0 / (r + r_low)));
-    burn(b, (va - v) * unit(b.s.v_km_s), paper_labels ? "paper:6 Tangent-dV6" : "de-orbit dV1", pr);
+    burn(b, (va - v) * unit(b.s.v_km_s), paper_labels ? "paper:6 Tangent-dV6" : "de-orbit dV1", pr, rec);
     // A perigee below the entry interface (any from the surface up) re-enters on the way down:
     // the time to re-entry on the de-orbit ellipse (apoapsis r, periapsis r_low) by Kepler's
     // equation, r = a (1 - e cos E), t = (E - e sin E) / n from periapsis (Vallado, 4th ed.,
@@ -540,10 +544,10 @@ struct Mission {
     const Vec3<double> rh = unit(b.s.r_km), hh = unit(cross(b.s.r_km, b.s.v_km_s));
     const Vec3<double> along = cross(hh, rh);
     if (mean_planning) {
-      burn(b, dv2 * along, paper_labels ? "paper:7 Tangent-dV7" : "de-orbit dV2", pr);
+      burn(b, dv2 * along, paper_labels ? "paper:7 Tangent-dV7" : "de-orbit dV2", pr, rec);
     } else {
       burn(b, std::sqrt(mu / norm(b.s.r_km)) * along - b.s.v_km_s,
-           paper_labels ? "paper:7 Tangent-dV7" : "de-orbit dV2", pr);
+           paper_labels ? "paper:7 Tangent-dV7" : "de-orbit dV2", pr, rec);
     }
     pr.notes.push_back(
         fmt::format("after the de-orbit: mean a {:.3f} km (mean altitude {:.3f} km), osculating a {:.3f} km",

@@ -21,6 +21,7 @@
 #include "core/errors/input_error.hpp"
 #include "core/time/time.hpp"
 #include "core/version/version.hpp"
+#include "studies/oem/oem.hpp"
 #include "studies/output/manifest.hpp"
 
 namespace lotus::studies {
@@ -146,14 +147,6 @@ std::string md(const std::string& s) {
   std::string o;
   for (char c : s) o += (c == '|') ? std::string("\\|") : std::string(1, c);
   return o;
-}
-std::string now_utc() {
-  const std::time_t t = std::chrono::system_clock::to_time_t(std::chrono::system_clock::now());
-  std::tm tm{};
-  gmtime_r(&t, &tm);
-  return format_iso8601(
-      DateTime{tm.tm_year + 1900, tm.tm_mon + 1, tm.tm_mday, tm.tm_hour, tm.tm_min, double(std::min(tm.tm_sec, 59))},
-      0);
 }
 std::string phase_name(const MissionResult& r, int index) {
   return (index >= 0 && std::size_t(index) < r.phases.size()) ? r.phases[index].name : fmt::format("#{}", index);
@@ -331,42 +324,6 @@ void write_history(const MissionResult& r, OutputFolder& dir) {
   close_out(c, dir, "history.csv");
 }
 
-/// CCSDS OEM 2.0 (CCSDS 502.0-B-2) of the chaser or (target = true) the target, one segment;
-/// false (nothing written) when there is no row for it. Rows at a time not after the previous
-/// kept one (a phase boundary repeats its time) are dropped: OEM epochs strictly increase.
-bool write_oem(const Scenario& s, const MissionResult& r, OutputFolder& dir, bool target) {
-  std::vector<std::pair<std::string, const CartesianState<double>*>> lines;
-  double last_t = -std::numeric_limits<double>::infinity();
-  for (const HistoryRow& h : r.history) {
-    if (target && !h.has_target) continue;
-    if (!(h.t_s > last_t)) continue;
-    std::string epoch = format_iso8601_tt_s(r.epoch_tt_s + h.t_s, 6);
-    epoch.pop_back();                                             // the 'Z'
-    if (!lines.empty() && epoch == lines.back().first) continue;  // apart by < 0.5 us
-    last_t = h.t_s;
-    lines.emplace_back(std::move(epoch), target ? &h.target : &h.chaser);
-  }
-  if (lines.empty()) return false;
-  const std::string name = target ? "target.oem" : "chaser.oem";
-  std::ostringstream o = open_out(dir, name);
-  o << "CCSDS_OEM_VERS = 2.0\n"
-    << fmt::format("COMMENT lotus {}: scenario '{}', forces {}\n", version(), r.scenario_name, r.forces)
-    << "CREATION_DATE = " << now_utc().substr(0, 19) << "\n"
-    << "ORIGINATOR = lotus\n\n"
-    << "META_START\n"
-    << "OBJECT_NAME = " << (target ? s.target.name : std::string("chaser")) << "\n"
-    << "OBJECT_ID = " << r.scenario_name << (target ? "-target" : "-chaser") << "\n"
-    << "CENTER_NAME = EARTH\nREF_FRAME = GCRF\nTIME_SYSTEM = UTC\n"
-    << "START_TIME = " << lines.front().first << "\n"
-    << "STOP_TIME = " << lines.back().first << "\n"
-    << "META_STOP\n\n";
-  for (const auto& [epoch, st] : lines)
-    o << fmt::format("{} {:.10f} {:.10f} {:.10f} {:.13f} {:.13f} {:.13f}\n", epoch, st->r_km.x, st->r_km.y, st->r_km.z,
-                     st->v_km_s.x, st->v_km_s.y, st->v_km_s.z);
-  close_out(o, dir, name);
-  return true;
-}
-
 void write_json(const json& j, OutputFolder& dir, const std::string& name) {
   std::ostringstream o = open_out(dir, name);
   o << j.dump(2) << "\n";
@@ -449,9 +406,17 @@ void write_mission_outputs(const Scenario& s, const MissionResult& r, OutputFold
   }
   write_history(r, dir);
   listed("history.csv", "time history: chaser elements, GCRF state, mass, RIC offset to the target, thrust angles");
-  if (write_oem(s, r, dir, false)) listed("chaser.oem", "chaser ephemeris, CCSDS OEM 2.0, GCRF, km and km/s, UTC");
-  if (write_oem(s, r, dir, true))
-    listed("target.oem", "target ephemeris while separate, CCSDS OEM 2.0, GCRF, km and km/s, UTC");
+  const std::string created = oem_creation_date();
+  for (const bool target : {false, true}) {
+    const OemMessage m = mission_oem(s, r, target, created);
+    if (m.segments.empty()) continue;
+    const char* name = target ? "target.oem" : "chaser.oem";
+    write_oem(dir, name, m);
+    listed(name, target ? "target ephemeris while separate, CCSDS OEM 3.0, GCRF, UTC, km and km/s; a segment per "
+                          "phase"
+                        : "chaser ephemeris, CCSDS OEM 3.0, GCRF, UTC, km and km/s; a segment per phase and between "
+                          "impulses (adjacent segments share the epoch of an impulse or the join)");
+  }
   for (const auto& [name, description] : what) dir.describe(name, description);
 }
 
@@ -469,6 +434,136 @@ void write_mission_outputs(const Scenario& s, const MissionResult& r, const std:
   Manifest m("run");
   write_mission_outputs(s, r, dir);
   write_mission_manifest(s, r, dir, m);
+}
+
+// ---- OEM -------------------------------------------------------------------------------------
+namespace {
+/// Text as COMMENT lines of at most 240 characters (KVN lines have at most 254).
+void comment_lines(const std::string& text, std::vector<std::string>& out) {
+  constexpr std::size_t kWidth = 240;
+  std::string rest = text;
+  while (rest.size() > kWidth) {
+    std::size_t cut = rest.rfind(' ', kWidth);
+    if (cut == std::string::npos || cut == 0) cut = kWidth;
+    out.push_back(rest.substr(0, cut));
+    rest = rest.substr(cut + (rest[cut] == ' ' ? 1 : 0));
+  }
+  out.push_back(rest);
+}
+bool same_state(const CartesianState<double>& a, const CartesianState<double>& b) {
+  return a.r_km.x == b.r_km.x && a.r_km.y == b.r_km.y && a.r_km.z == b.r_km.z && a.v_km_s.x == b.v_km_s.x &&
+         a.v_km_s.y == b.v_km_s.y && a.v_km_s.z == b.v_km_s.z;
+}
+}  // namespace
+
+OemMessage mission_oem(const Scenario& s, const MissionResult& r, bool target, const std::string& creation_date) {
+  OemMessage m;
+  m.header.creation_date = creation_date;
+  m.header.originator = "lotus";
+  m.header.comments = {
+      fmt::format("lotus {}: scenario '{}', forces {}; {} ephemeris", version(), r.scenario_name, r.forces,
+                  target ? "target" : "chaser"),
+      target ? std::string("one segment per mission phase while the target flies on its own (until the join)")
+             : std::string("one segment per piece of a phase: a new segment at every phase boundary and every "
+                           "impulse; at an impulse (and at the join) two segments share the epoch, the first ending "
+                           "with the state before it, the next starting with the state after it")};
+  // The instants where the chaser's state jumps: every burn of the flown phases (the history holds
+  // the states just before and after it at that time) and the join at the end of a capture.
+  std::vector<double> jumps, cuts;
+  for (const PhaseResult& p : r.phases) {
+    if (!target) {
+      for (const BurnRecord& b : p.burns) jumps.push_back(b.t_s);
+      if (p.kind == "capture") jumps.push_back(p.t_end_s);
+    }
+    if (&p != &r.phases.back()) cuts.push_back(p.t_end_s);
+  }
+  cuts.insert(cuts.end(), jumps.begin(), jumps.end());
+  std::sort(jumps.begin(), jumps.end());
+  std::sort(cuts.begin(), cuts.end());
+  const auto in = [](const std::vector<double>& v, double t) { return std::binary_search(v.begin(), v.end(), t); };
+
+  // The history's rows grouped by time: a group's first row is the state just before that instant,
+  // its last the state just after (equal but at a jump).
+  struct Point {
+    double t_s;
+    const CartesianState<double>* before;
+    const CartesianState<double>* after;
+  };
+  std::vector<Point> pts;
+  for (const HistoryRow& h : r.history) {
+    if (target && !h.has_target) continue;
+    const CartesianState<double>* st = target ? &h.target : &h.chaser;
+    if (!pts.empty() && h.t_s < pts.back().t_s)
+      throw std::logic_error(fmt::format("mission_oem: history row at {} s after one at {} s (rows are in time order)",
+                                         h.t_s, pts.back().t_s));
+    if (!pts.empty() && h.t_s == pts.back().t_s)
+      pts.back().after = st;
+    else
+      pts.push_back({h.t_s, st, st});
+  }
+  if (pts.empty()) return m;
+
+  const auto phase_at = [&](double t0, double t1) -> const PhaseResult* {
+    const double mid = 0.5 * (t0 + t1);
+    for (const PhaseResult& p : r.phases)
+      if (mid < p.t_end_s || (t0 == t1 && t0 == p.t_end_s && &p == &r.phases.back())) return &p;
+    return r.phases.empty() ? nullptr : &r.phases.back();
+  };
+  const auto labels_at = [&](double t) {
+    std::string out;
+    for (const PhaseResult& p : r.phases)
+      for (const BurnRecord& b : p.burns)
+        if (b.t_s == t) out += (out.empty() ? "" : ", ") + b.label;
+    for (const PhaseResult& p : r.phases)
+      if (p.kind == "capture" && p.t_end_s == t) out += (out.empty() ? "" : ", ") + std::string("the join");
+    return out;
+  };
+  std::vector<OemSegment> segs;
+  OemSegment cur;
+  const auto add = [&](double t, const CartesianState<double>& st) {
+    cur.states.push_back({r.epoch_tt_s + t, st.r_km, st.v_km_s, {}});
+  };
+  const auto close = [&](double t0, double t1) {
+    OemMetadata& md = cur.meta;
+    md.time_system = "UTC";
+    drop_repeated_epochs(cur);  // lines within 0.5 us of each other print at one epoch
+    md.object_name = target ? s.target.name : std::string("chaser");
+    md.object_id = r.scenario_name + (target ? "-target" : "-chaser");
+    md.center_name = "EARTH";
+    md.ref_frame = "GCRF";
+    md.start_tt_s = cur.states.front().tt_s;
+    md.stop_tt_s = cur.states.back().tt_s;
+    if (cur.states.size() > 1) {
+      md.interpolation = "HERMITE";
+      md.interpolation_degree = static_cast<int>(std::min<std::size_t>(7, cur.states.size() - 1));
+    }
+    if (const PhaseResult* p = phase_at(t0, t1))
+      comment_lines(fmt::format("phase {} ({}, {})", p->name, p->kind, p->method), md.comments);
+    if (in(jumps, t0)) comment_lines("starts after: " + labels_at(t0), md.comments);
+    if (in(jumps, t1) && t1 > t0) comment_lines("ends before: " + labels_at(t1), md.comments);
+    segs.push_back(std::move(cur));
+    cur = OemSegment{};
+  };
+  double seg_start = pts.front().t_s;
+  add(pts.front().t_s, *pts.front().after);
+  for (std::size_t k = 1; k < pts.size(); ++k) {
+    const Point& p = pts[k];
+    if (in(cuts, p.t_s)) {
+      add(p.t_s, *p.before);
+      close(seg_start, p.t_s);
+      seg_start = p.t_s;
+      add(p.t_s, *p.after);
+    } else {
+      add(p.t_s, *p.after);
+    }
+  }
+  // A last segment of one line is the state after an impulse at the very end (or a run that
+  // stopped there): kept, without interpolation keywords.
+  if (!(cur.states.size() == 1 && !segs.empty() && same_state(*pts.back().before, *pts.back().after))) {
+    close(seg_start, pts.back().t_s);
+  }
+  m.segments = std::move(segs);
+  return m;
 }
 
 std::vector<std::string> run_output_names() {

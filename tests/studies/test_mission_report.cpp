@@ -18,6 +18,7 @@
 #include "core/constants/constants.hpp"
 #include "core/errors/input_error.hpp"
 #include "core/time/time.hpp"
+#include "studies/oem/oem.hpp"
 #include "studies/output/output_folder.hpp"
 #include "studies/output/sha256.hpp"
 #include "studies/report/mission_report.hpp"
@@ -157,69 +158,39 @@ std::vector<std::map<std::string, std::string>> read_csv(const fs::path& p) {
   return rows;
 }
 
-/// A minimal CCSDS OEM 2.0 reader: header and metadata keywords, and the data lines.
-struct Oem {
-  std::map<std::string, std::string> keys;
-  std::vector<double> epochs_tt_s;
-  std::vector<std::array<double, 6>> states;
-};
-Oem read_oem(const fs::path& p) {
-  Oem o;
-  bool data = false;
-  for (const std::string& l : lines_of(p)) {
-    if (l.empty() || l.starts_with("COMMENT")) continue;
-    if (l == "META_START") continue;
-    if (l == "META_STOP") {
-      data = true;
-      continue;
-    }
-    if (!data) {
-      const auto eq = l.find(" = ");
-      EXPECT_NE(eq, std::string::npos) << l;
-      if (eq != std::string::npos) o.keys[l.substr(0, eq)] = l.substr(eq + 3);
-      continue;
-    }
-    std::istringstream ss(l);
-    std::string epoch;
-    std::array<double, 6> x{};
-    ss >> epoch >> x[0] >> x[1] >> x[2] >> x[3] >> x[4] >> x[5];
-    EXPECT_FALSE(ss.fail()) << l;
-    o.epochs_tt_s.push_back(iso8601_to_tt_s(epoch));
-    o.states.push_back(x);
-  }
-  return o;
-}
-
-void check_oem(const fs::path& p, const MissionResult& r, bool target, std::size_t expect_lines) {
-  const Oem o = read_oem(p);
-  for (const char* key : {"CCSDS_OEM_VERS", "CREATION_DATE", "ORIGINATOR", "OBJECT_NAME", "OBJECT_ID", "CENTER_NAME",
-                          "REF_FRAME", "TIME_SYSTEM", "START_TIME", "STOP_TIME"})
-    EXPECT_TRUE(o.keys.count(key)) << p << " lacks " << key;
-  EXPECT_EQ(o.keys.at("CCSDS_OEM_VERS"), "2.0");
-  EXPECT_EQ(o.keys.at("CENTER_NAME"), "EARTH");
-  EXPECT_EQ(o.keys.at("REF_FRAME"), "GCRF");
-  EXPECT_EQ(o.keys.at("TIME_SYSTEM"), "UTC");
-  // One data line per distinct history time (the repeated 6000 s is dropped, the first kept).
-  ASSERT_EQ(o.states.size(), expect_lines) << p;
+/// The OEM read back by the strict reader (studies/oem/) against the history rows: segment k holds
+/// the rows rows_of[k].second in order, with the values to the printed precision, and its COMMENT
+/// names phase rows_of[k].first.
+void check_oem(const fs::path& p, const MissionResult& r, bool target,
+               const std::vector<std::pair<int, std::vector<int>>>& rows_of) {
+  const OemMessage o = read_oem_file(p.string());
+  EXPECT_EQ(o.header.version, "3.0");
+  EXPECT_EQ(o.header.originator, "lotus");
+  ASSERT_EQ(o.segments.size(), rows_of.size()) << p;
   double err_km = 0.0, err_t = 0.0;
-  std::size_t line = 0;
-  for (std::size_t k = 0; k < r.history.size(); ++k) {
-    const HistoryRow& h = r.history[k];
-    if ((target && !h.has_target) || (k > 0 && h.t_s == r.history[k - 1].t_s)) continue;
-    const CartesianState<double>& s = target ? h.target : h.chaser;
-    const double want[6] = {s.r_km.x, s.r_km.y, s.r_km.z, s.v_km_s.x, s.v_km_s.y, s.v_km_s.z};
-    for (int c = 0; c < 6; ++c) err_km = std::max(err_km, std::abs(o.states[line][c] - want[c]));
-    err_t = std::max(err_t, std::abs(o.epochs_tt_s[line] - (r.epoch_tt_s + h.t_s)));
-    if (line > 0) {
-      EXPECT_GT(o.epochs_tt_s[line], o.epochs_tt_s[line - 1]) << p << " line " << line;
+  for (std::size_t k = 0; k < rows_of.size(); ++k) {
+    const OemSegment& g = o.segments[k];
+    EXPECT_EQ(g.meta.center_name, "EARTH");
+    EXPECT_EQ(g.meta.ref_frame, "GCRF");
+    EXPECT_EQ(g.meta.time_system, "UTC");
+    const std::string& phase = r.phases.at(static_cast<std::size_t>(rows_of[k].first)).name;
+    EXPECT_EQ(g.meta.comments.at(0).rfind("phase " + phase + " (", 0), 0u) << g.meta.comments.at(0);
+    const std::vector<int>& rows = rows_of[k].second;
+    ASSERT_EQ(g.states.size(), rows.size()) << p << " segment " << k;
+    for (std::size_t j = 0; j < rows.size(); ++j) {
+      const HistoryRow& h = r.history[static_cast<std::size_t>(rows[j])];
+      const CartesianState<double>& s = target ? h.target : h.chaser;
+      err_km = std::max({err_km, norm(g.states[j].r_km - s.r_km), norm(g.states[j].v_km_s - s.v_km_s)});
+      err_t = std::max(err_t, std::abs(g.states[j].tt_s - (r.epoch_tt_s + h.t_s)));
     }
-    ++line;
   }
-  std::printf("%s: %zu lines, max |number - input| %.2e (km, km/s), max |epoch - input| %.2e s\n",
-              p.filename().string().c_str(), o.states.size(), err_km, err_t);
-  EXPECT_LT(err_km, 1e-9);  // the brief's tolerance: written with 10 (13) decimals of km (km/s)
+  std::printf("%s: %zu segments, max |number - input| %.2e (km, km/s), max |epoch - input| %.2e s\n",
+              p.filename().string().c_str(), o.segments.size(), err_km, err_t);
+  EXPECT_LT(err_km, 1e-9);  // written with 10 (13) decimals of km (km/s)
   EXPECT_LT(err_t, 1e-6);   // epochs have 6 decimals of the second
-  EXPECT_EQ(o.keys.at("START_TIME").substr(0, 19), "2022-01-20T06:15:00");
+  EXPECT_EQ(oem_epoch_text(o.segments[0].meta.start_tt_s, "UTC", 0), "2022-01-20T06:15:00");
+  // The phase boundary at 6000 s: both segments hold it.
+  EXPECT_EQ(o.segments[0].meta.stop_tt_s, o.segments[1].meta.start_tt_s);
 }
 
 }  // namespace
@@ -412,10 +383,13 @@ TEST(MissionReport, WritesEveryFile) {
   EXPECT_EQ(h[8].at("ric_i_m"), "");
   EXPECT_EQ(h[4].at("utc"), "2022-01-20T07:55:00.000Z");
 
-  // OEMs: 9 distinct chaser times; 7 for the target (joined at 8500 s).
-  check_oem(d / "chaser.oem", r, false, 9);
-  check_oem(d / "target.oem", r, true, 7);
-  EXPECT_EQ(read_oem(d / "target.oem").keys.at("OBJECT_NAME"), "PSLV debris");
+  // OEMs: a segment per phase, meeting at 6000 s, where the history has the last row of the
+  // transfer (row 4) and the first of the chase (row 5); the chaser's chase splits at its burn at
+  // 7000 s (row 6: the history has one row there, so the state does not jump); the target's ends
+  // at its last row (joined from 8500 s).
+  check_oem(d / "chaser.oem", r, false, {{0, {0, 1, 2, 3, 4}}, {1, {5, 6}}, {1, {6, 7, 8, 9}}});
+  check_oem(d / "target.oem", r, true, {{0, {0, 1, 2, 3, 4}}, {1, {5, 6, 7}}});
+  EXPECT_EQ(read_oem_file((d / "target.oem").string()).segments.at(0).meta.object_name, "PSLV debris");
 }
 
 TEST(MissionReport, NoChasePhaseNoTable3AndBadFolderIsAnOutputError) {

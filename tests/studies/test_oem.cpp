@@ -3,6 +3,7 @@
 // line), and the segments lotus run writes (a new one at every impulse and phase boundary).
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
@@ -12,7 +13,9 @@
 
 #include "core/errors/input_error.hpp"
 #include "core/time/time.hpp"
+#include "studies/mission/mission_runner.hpp"
 #include "studies/oem/oem.hpp"
+#include "studies/report/mission_report.hpp"
 
 using namespace lotus;
 using namespace lotus::studies;
@@ -91,6 +94,56 @@ COV_REF_FRAME = RTN
 -3.0302350e-07 -4.8783858e-07 3.4302008e-07 1.7581520e-10 1.0077514e-10 6.2244443e-10
 COVARIANCE_STOP
 )";
+
+/// The mission of studies/scenarios/debris_chase.toml in two-body (as tests/studies/test_mission.cpp
+/// builds it): an impulsive transfer, the chase (phasing, V-bar hops, a hold with station keeping),
+/// a capture hold and join, and a Hohmann de-orbit.
+Scenario mission() {
+  Scenario s;
+  s.file = "test";
+  s.name = "test_oem";
+  s.epoch_utc = "2022-01-20T06:15:00";
+  s.propagator.forces = "two-body";
+  s.propagator.rtol = s.propagator.atol = 1e-11;
+  // Field by field (the specs grow fields): Sah et al. (2021), Table 1.
+  const auto orbit = [](double a_km, double e, double i_deg, double raan_deg, double argp_deg, double ta_deg) {
+    OrbitSpec o;
+    o.a_km = a_km, o.e = e, o.i_deg = i_deg, o.raan_deg = raan_deg, o.argp_deg = argp_deg, o.ta_deg = ta_deg;
+    return o;
+  };
+  s.chaser.dry_mass_kg = 23.5, s.chaser.propellant_kg = 0.48, s.chaser.cd = 2.2, s.chaser.drag_area_m2 = 0.06;
+  s.chaser.cr = 1.3, s.chaser.srp_area_m2 = 0.06;
+  s.chaser.orbit = orbit(6928.14, 0.00472, 95.0, 140.372, 216.9, 120.0);
+  s.thruster.thrust_n = 0.1, s.thruster.isp_s = 220.0, s.thruster.total_impulse_n_s = 1036.0;
+  s.thruster.min_impulse_bit_n_s = 0.001;
+  s.target.name = "debris", s.target.mass_kg = 20.0, s.target.cd = 2.2, s.target.drag_area_m2 = 0.25;
+  s.target.cr = 1.3, s.target.srp_area_m2 = 0.25;
+  s.target.orbit = orbit(7046.14, 0.0, 98.3, 140.372, 0.0, 30.0);
+  PhaseSpec transfer;
+  transfer.name = "transfer";
+  transfer.kind = "transfer";
+  transfer.method = "impulsive";
+  PhaseSpec chase;
+  chase.name = "chase";
+  chase.kind = "chase";
+  chase.method = "cw-vbar";
+  chase.hops_in_track_m = {-1000.0, -100.0, -10.0, -1.0};
+  chase.hop_duration_s = 2400.0;
+  chase.phasing_max_revs = 8;
+  chase.hold_s = 600.0;
+  PhaseSpec capture;
+  capture.name = "capture";
+  capture.kind = "capture";
+  capture.method = "hold";
+  capture.hold_s = 1200.0;
+  PhaseSpec deorbit;
+  deorbit.name = "deorbit";
+  deorbit.kind = "deorbit";
+  deorbit.method = "hohmann";
+  s.phases = {transfer, chase, capture, deorbit};
+  s.output.sample_s = 60.0;
+  return s;
+}
 
 /// The InputError that parsing `text` throws (fails the test when none is thrown).
 InputError error_of(const std::string& text) {
@@ -438,4 +491,98 @@ TEST(Oem, WriterRefusesAnInvalidMessage) {
   m.header.version = "2.0";
   m.header.message_id = "x";
   EXPECT_THROW((void)format_oem(m), InputError);
+}
+
+TEST(MissionOem, ASegmentAtEveryImpulseAndPhaseCoveringTheMission) {
+  const Scenario sc = mission();
+  const MissionResult r = run_mission(sc, {});
+  ASSERT_EQ(r.status, "completed");
+  // Written and read back by the strict reader: epochs increasing in every segment, no overlap.
+  const OemMessage m = parse_oem(format_oem(mission_oem(sc, r, false, "2026-12-21T00:00:00")), "chaser.oem");
+  ASSERT_FALSE(m.segments.empty());
+  // The whole mission, without a gap: from the epoch to the end of the last phase, each segment
+  // starting at the epoch where the one before it stops.
+  EXPECT_NEAR(m.segments.front().meta.start_tt_s, r.epoch_tt_s, 1e-6);
+  EXPECT_NEAR(m.segments.back().meta.stop_tt_s, r.epoch_tt_s + r.phases.back().t_end_s, 1e-6);
+  for (std::size_t k = 1; k < m.segments.size(); ++k)
+    EXPECT_EQ(m.segments[k].meta.start_tt_s, m.segments[k - 1].meta.stop_tt_s) << "segment " << k;
+  // Every burn and every phase boundary is a segment boundary (to the printed microsecond).
+  std::vector<double> bounds;
+  for (std::size_t k = 1; k < m.segments.size(); ++k) bounds.push_back(m.segments[k].meta.start_tt_s);
+  const auto is_bound = [&](double tt) {
+    for (double b : bounds)
+      if (std::abs(b - tt) < 1e-6) return true;
+    return false;
+  };
+  std::size_t n_burns = 0;
+  for (const PhaseResult& p : r.phases) {
+    if (&p != &r.phases.back()) {
+      EXPECT_TRUE(is_bound(r.epoch_tt_s + p.t_end_s)) << "end of " << p.name;
+    }
+    for (const BurnRecord& b : p.burns) {
+      ++n_burns;
+      EXPECT_TRUE(is_bound(r.epoch_tt_s + b.t_s)) << b.label;
+    }
+  }
+  // At each boundary: position continuous, velocity jumping by the sum of the burns' delta-v
+  // there (several burns can share an instant: a stop, then the next hop); at the join, the
+  // position jumps to the common centre of mass, by m_debris / (m_chaser + m_debris) x the
+  // offset (the capture's final RIC offset), and the velocity is not compared.
+  double worst_dr = 0.0, worst_dv = 0.0, biggest_dv = 0.0;
+  std::size_t n_jumps = 0;
+  for (std::size_t k = 1; k < m.segments.size(); ++k) {
+    const OemState& a = m.segments[k - 1].states.back();
+    const OemState& b = m.segments[k].states.front();
+    ASSERT_EQ(a.tt_s, b.tt_s);
+    Vec3<double> dv_km_s{};
+    bool join = false;
+    const PhaseResult* capture = nullptr;
+    for (const PhaseResult& p : r.phases) {
+      for (const BurnRecord& x : p.burns)
+        if (std::abs(r.epoch_tt_s + x.t_s - a.tt_s) < 1e-6) dv_km_s = dv_km_s + x.dv_eci_m_s * 1e-3;
+      if (p.kind == "capture" && std::abs(r.epoch_tt_s + p.t_end_s - a.tt_s) < 1e-6) {
+        join = true;
+        capture = &p;
+      }
+    }
+    if (norm(dv_km_s) > 0.0) ++n_jumps;
+    if (join) {
+      const double m_chaser = capture->mass_end_kg - sc.target.mass_kg;
+      const double want_m = sc.target.mass_kg / capture->mass_end_kg * norm(capture->final_relative->pos_ric);
+      const double got_m = norm(b.r_km - a.r_km) * 1e3;
+      std::printf("join: chaser %.3f kg + debris %.1f kg, position jump %.9f m (centre of mass: %.9f m)\n", m_chaser,
+                  sc.target.mass_kg, got_m, want_m);
+      EXPECT_NEAR(got_m, want_m, 1e-6);  // printed to 1e-10 km = 1e-7 m per component
+      continue;
+    }
+    worst_dr = std::max(worst_dr, norm(b.r_km - a.r_km));
+    worst_dv = std::max(worst_dv, norm((b.v_km_s - a.v_km_s) - dv_km_s));
+    biggest_dv = std::max(biggest_dv, norm(dv_km_s));
+  }
+  std::printf(
+      "%zu segments, %zu burns, %zu boundaries with an impulse; position gap at most %.3g km, velocity jump "
+      "- burn dv at most %.3g km/s (largest jump %.6f km/s)\n",
+      m.segments.size(), n_burns, n_jumps, worst_dr, worst_dv, biggest_dv);
+  // One boundary per distinct burn instant (a stop and the next hop at one instant make one).
+  std::vector<double> instants;
+  for (const PhaseResult& p : r.phases)
+    for (const BurnRecord& x : p.burns)
+      if (std::find(instants.begin(), instants.end(), x.t_s) == instants.end()) instants.push_back(x.t_s);
+  EXPECT_EQ(n_jumps, instants.size());
+  EXPECT_LE(worst_dr, 2e-10);  // the same state printed twice: equal to the printed 1e-10 km
+  EXPECT_LE(worst_dv, 1e-9);   // the brief: the burn's dv within 1e-9 km/s (printed to 1e-13)
+  EXPECT_GT(biggest_dv, 0.4);  // the plane change, 433 m/s in Table 2 of Sah et al. (2021)
+  // Each segment's COMMENT names its phase; the first of the transfer starts at the epoch.
+  for (const OemSegment& g : m.segments) EXPECT_EQ(g.meta.comments.at(0).rfind("phase ", 0), 0u);
+  EXPECT_EQ(m.segments.front().meta.comments.at(0), "phase transfer (transfer, impulsive)");
+  EXPECT_NE(m.segments.front().meta.comments.back().find("Tangent-dV1"), std::string::npos);
+
+  // The target's ephemeris: a segment per phase until the join, continuous at the boundaries.
+  const OemMessage t = parse_oem(format_oem(mission_oem(sc, r, true, "2026-12-21T00:00:00")), "target.oem");
+  ASSERT_EQ(t.segments.size(), 3u);  // transfer, chase, capture
+  EXPECT_EQ(t.segments[0].meta.object_name, "debris");
+  for (std::size_t k = 1; k < t.segments.size(); ++k) {
+    EXPECT_EQ(t.segments[k].meta.start_tt_s, t.segments[k - 1].meta.stop_tt_s);
+    EXPECT_LE(norm(t.segments[k].states.front().r_km - t.segments[k - 1].states.back().r_km), 2e-10);
+  }
 }
