@@ -63,9 +63,14 @@ void BM_DagBatch(benchmark::State& s) { batch_legs(s, "dag", false); }
 void BM_DagScalar(benchmark::State& s) { scalar_legs(s, "dag", false); }
 void BM_QlawMovingBatch(benchmark::State& s) { batch_legs(s, "qlaw", true); }
 void BM_QlawMovingScalar(benchmark::State& s) { scalar_legs(s, "qlaw", true); }
+// Kluever's law (per-lane weights; no threshold: eta_min is not used)
+void BM_KlueverBatch(benchmark::State& s) { batch_legs(s, "kluever", false); }
+void BM_KlueverScalar(benchmark::State& s) { scalar_legs(s, "kluever", false); }
 BENCHMARK(BM_DagBatch)->Unit(benchmark::kMillisecond)->Iterations(1);
 BENCHMARK(BM_DagScalar)->Unit(benchmark::kMillisecond)->Iterations(1);
 BENCHMARK(BM_QlawMovingBatch)->Unit(benchmark::kMillisecond)->Iterations(1);
 BENCHMARK(BM_QlawMovingScalar)->Unit(benchmark::kMillisecond)->Iterations(1);
+BENCHMARK(BM_KlueverBatch)->Unit(benchmark::kMillisecond)->Iterations(1);
+BENCHMARK(BM_KlueverScalar)->Unit(benchmark::kMillisecond)->Iterations(1);
 
 }  // namespace

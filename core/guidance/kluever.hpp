@@ -31,7 +31,9 @@
 // falls back to (0, 1, 0).
 //
 // Batch first: templated on the lane type T; every branch on T is a mask; the `if`s are on the
-// configuration (which elements are targeted).
+// configuration (which elements are targeted). Per lane (GuidedSystem::set_law_lane): the three
+// weights; the targets, tolerances and hold_band are the pack's (a lane flies as its law alone:
+// the same arithmetic with the lane's weight in place of the scalar one).
 #include <array>
 #include <string>
 
@@ -107,6 +109,36 @@ class Kluever {
   template <class T>
   GuidanceCommand<T> command(const CartesianState<T>& s, [[maybe_unused]] const T& mass_kg,
                              [[maybe_unused]] const T& accel_km_s2) const {
+    return command_with(s, weight_);
+  }
+
+  /// Per-lane weights (w_a, w_e, w_i).
+  template <class T>
+  struct Lane {
+    std::array<T, kluever::N> weight;
+  };
+  template <class T>
+  Lane<T> lane_params() const {
+    return {{T(weight_[0]), T(weight_[1]), T(weight_[2])}};
+  }
+  /// Lane l takes other's weights; everything else must be this law's (InputError otherwise).
+  template <class T>
+  void set_lane_params(Lane<T>& lp, int l, const Kluever& other) const {
+    if (!(other.on_ == on_ && other.target_ == target_ && other.inv_tol_ == inv_tol_ && other.mask_ == mask_ &&
+          other.p_.hold_band == p_.hold_band && other.p_.mu_km3_s2 == p_.mu_km3_s2))
+      throw InputError("Kluever lane", "params", "differ",
+                       "lanes of one pack may differ in the weights only (targets, tolerances, hold_band and mu are "
+                       "the pack's)");
+    for (int j = 0; j < kluever::N; ++j) set_lane(lp.weight[j], l, other.weight_[j]);
+  }
+  template <class T>
+  GuidanceCommand<T> command(const CartesianState<T>& s, const T&, const T&, const Lane<T>& lp) const {
+    return command_with(s, lp.weight);
+  }
+
+ private:
+  template <class T, class W>
+  GuidanceCommand<T> command_with(const CartesianState<T>& s, const std::array<W, kluever::N>& weight) const {
     GuidanceCommand<T> c;
     c.coast_switch = T(1.0);
     if (mask_ == 0u) return c;
@@ -118,7 +150,7 @@ class Kluever {
       if (!on_[j]) continue;
       const T err = target_[j] - value[j];
       const T activity = dag_detail::smoothstep((lm::abs(err) * inv_tol_[j] - 1.0) * (1.0 / p_.hold_band));
-      const T k = (weight_[j] * activity) * dag_detail::sign1(err);
+      const T k = (weight[j] * activity) * dag_detail::sign1(err);
       sum += k * laws.dir[kluever::element[j]];
     }
     const T n = norm(sum);
@@ -127,6 +159,7 @@ class Kluever {
     return c;
   }
 
+ public:
   /// max over the targeted elements of |err| / tol - 1: <= 0 once every one is within tolerance.
   template <class T>
   T convergence(const CartesianState<T>& s) const {

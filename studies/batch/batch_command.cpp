@@ -221,7 +221,7 @@ Grouping group_cases(const BatchFile& bf) {
       o.status = "input_error: " + std::string(e.error ? e.error->what() : "unknown");
       continue;
     }
-    o.law = std::string(to_string(e.spec->law));
+    o.law = std::string(law_name(e.spec->law));
     o.scheme = std::string(to_string(e.spec->scheme));
     const auto [it, fresh] = group_of.emplace(prototype_key(*e.spec), g.groups.size());
     if (fresh) g.groups.emplace_back();
@@ -242,24 +242,13 @@ void fly_cases(const BatchFile& bf, const Grouping& g, const std::vector<std::si
   for (const std::vector<std::size_t>& idx : sub) {
     if (idx.empty()) continue;
     const BatchCaseSpec& c = *bf.cases[idx[0]].spec;
-    switch (c.law) {
-      case BatchLaw::qlaw:
-        fly_scheme(
-            bf, idx, [](const BatchCaseSpec& x) { return QLaw(x.qlaw); }, threads, res);
-        break;
-      case BatchLaw::dag:
-        fly_scheme(
-            bf, idx, [](const BatchCaseSpec& x) { return Dag(x.dag); }, threads, res);
-        break;
-      case BatchLaw::kluever:
-        fly_scheme(
-            bf, idx, [](const BatchCaseSpec& x) { return Kluever(x.kluever); }, threads, res);
-        break;
-      case BatchLaw::coast:
-        fly_scheme(
-            bf, idx, [](const BatchCaseSpec& x) { return CoastLaw{x.mu_km3_s2()}; }, threads, res);
-        break;
-    }
+    // the law by the spec's alternative (studies/legs/law_spec.hpp core_law: what core flies)
+    std::visit(
+        [&]<class S>(const S&) {
+          fly_scheme(
+              bf, idx, [](const BatchCaseSpec& x) { return core_law(std::get<S>(x.law)); }, threads, res);
+        },
+        c.law);
   }
 }
 

@@ -11,19 +11,10 @@
 #include "core/constants/constants.hpp"
 #include "core/time/time.hpp"
 #include "studies/forces/presets.hpp"
+#include "studies/scenario/law_tables.hpp"
 #include "studies/scenario/toml_reader.hpp"
 
 namespace lotus::studies {
-
-std::string_view to_string(BatchLaw law) {
-  switch (law) {
-    case BatchLaw::qlaw: return "qlaw";
-    case BatchLaw::dag: return "dag";
-    case BatchLaw::coast: return "coast";
-    case BatchLaw::kluever: return "kluever";
-  }
-  return "unknown";
-}
 
 std::string_view to_string(BatchScheme scheme) { return scheme == BatchScheme::held ? "held" : "adaptive"; }
 
@@ -37,11 +28,7 @@ using toml_text::type_name;
 
 // ---- the keys each table takes ----------------------------------------------------------------
 
-struct Schema {
-  std::string key;
-  std::vector<Schema> sub;  ///< empty: a value
-  bool is_table() const { return !sub.empty(); }
-};
+using Schema = KeySchema;
 Schema leaf(std::string k) { return {std::move(k), {}}; }
 Schema table(std::string k, std::vector<Schema> sub) { return {std::move(k), std::move(sub)}; }
 std::vector<Schema> leaves(const Keys& keys) {
@@ -54,8 +41,6 @@ const Keys kStateForms = {"cartesian_km_km_s", "keplerian", "mee"};
 
 /// The keys of a case (with_name) or of [defaults].
 std::vector<Schema> case_schema(bool with_name) {
-  const std::vector<Schema> target_keys = leaves({"value", "tol", "weight", "eta_min", "on"});
-  const std::vector<Schema> kluever_keys = leaves({"value", "tol", "weight", "on"});
   std::vector<Schema> s = {
       leaf("epoch_utc"),
       leaf("cartesian_km_km_s"),
@@ -65,16 +50,6 @@ std::vector<Schema> case_schema(bool with_name) {
       table("thruster", leaves({"thrust_n", "isp_s", "mdot_kg_s"})),
       table("forces", leaves({"preset", "hpop_degree", "mu_km3_s2", "re_km"})),
       leaf("law"),
-      table("qlaw",
-            {table("target", leaves({"a_km", "f", "g", "h", "k"})), table("weights", leaves({"a", "f", "g", "h", "k"})),
-             table("tolerances", leaves({"a_km", "f", "g", "h", "k"})),
-             table("shaping", leaves({"m", "n", "r", "b", "k", "w_p", "rp_min_km"})),
-             table("coasting", leaves({"eta_abs", "eta_rel", "samples"})), leaf("convergence"), leaf("exact_hk_max")}),
-      table("dag", {table("a_km", target_keys), table("e", target_keys), table("i_deg", target_keys),
-                    table("raan_deg", target_keys), table("argp_deg", target_keys), leaf("blend"), leaf("hold_band"),
-                    leaf("phase_reg"), leaf("blend_eta_min")}),
-      table("kluever",
-            {table("a_km", kluever_keys), table("e", kluever_keys), table("i_deg", kluever_keys), leaf("hold_band")}),
       leaf("scheme"),
       leaf("hold_step_deg"),
       leaf("hold_direction"),
@@ -89,6 +64,10 @@ std::vector<Schema> case_schema(bool with_name) {
       leaf("record_every_s"),
       leaf("reference"),
   };
+  // the law tables: the one law reader's (studies/scenario/law_tables.hpp), after law = ...
+  const std::vector<Schema> laws = law_table_schema(LawTargets::table);
+  const auto after_law = std::find_if(s.begin(), s.end(), [](const Schema& x) { return x.key == "law"; }) + 1;
+  s.insert(after_law, laws.begin(), laws.end());
   if (with_name) s.insert(s.begin(), leaf("name"));
   return s;
 }
@@ -275,166 +254,6 @@ void read_thruster(const Table& top, BatchCaseSpec& c) {
   }
 }
 
-void read_qlaw(const Table& top, BatchCaseSpec& c) {
-  top.require_table("qlaw", "must be a table with at least target = { a_km = ... } (law = \"qlaw\")");
-  const Table q = top.sub("qlaw");
-  QLawConfig& cfg = c.qlaw;
-  cfg.mu_km3_s2 = c.mu_km3_s2();
-  q.require_table("target", "must be a table: target = { a_km = ..., f, g, h, k } (f..k default 0)");
-  const Table t = q.sub("target");
-  cfg.target.a_km = t.number("a_km", required, positive, kPositive);
-  cfg.target.f = t.number("f", 0.0, any_value, kFinite);
-  cfg.target.g = t.number("g", 0.0, any_value, kFinite);
-  cfg.target.h = t.number("h", 0.0, any_value, kFinite);
-  cfg.target.k = t.number("k", 0.0, any_value, kFinite);
-  if (!(cfg.target.f * cfg.target.f + cfg.target.g * cfg.target.g < 1.0))
-    t.fail(t.has("f") ? "f" : "g", "f^2 + g^2 must be < 1 (the target must be an ellipse)");
-  const char* const names[5] = {"a", "f", "g", "h", "k"};
-  const char* const tol_names[5] = {"a_km", "f", "g", "h", "k"};
-  const Table w = q.sub("weights");
-  bool any = false;
-  for (int j = 0; j < 5; ++j) {
-    cfg.weights[j] = w.number(names[j], cfg.weights[j], non_negative, std::string(kNonNegative) + " (0: element free)");
-    any = any || cfg.weights[j] > 0.0;
-  }
-  if (!any) q.fail_table("weights", "all 0", "at least one weight must be > 0");
-  const Table tol = q.sub("tolerances");
-  for (int j = 0; j < 5; ++j) cfg.tolerances[j] = tol.number(tol_names[j], cfg.tolerances[j], positive, kPositive);
-  const Table sh = q.sub("shaping");
-  QLawShaping& s = cfg.shaping;
-  s.m = sh.number("m", s.m, positive, kPositive);
-  s.n = sh.number("n", s.n, positive, kPositive);
-  s.r = sh.number("r", s.r, positive, kPositive);
-  s.b = sh.number("b", s.b, non_negative, kNonNegative);
-  s.k = sh.number(
-      "k", s.k, [](double v) { return v >= 0.0 && v <= 300.0; }, "must be a number in [0, 300]");
-  s.w_p = sh.number("w_p", s.w_p, non_negative, std::string(kNonNegative) + " (0: no periapsis penalty)");
-  s.rp_min_km = sh.number("rp_min_km", s.rp_min_km, s.w_p > 0.0 ? positive : non_negative,
-                          s.w_p > 0.0 ? "must be a finite number > 0 with w_p > 0" : kNonNegative);
-  const Table co = q.sub("coasting");
-  QLawCoasting& k = cfg.coasting;
-  k.eta_abs = co.number(
-      "eta_abs", k.eta_abs, [](double v) { return v <= 1.0; }, "must be a number <= 1 (<= 0: off)");
-  k.eta_rel = co.number(
-      "eta_rel", k.eta_rel, [](double v) { return v <= 1.0; }, "must be a number <= 1 (<= 0: off)");
-  k.samples = static_cast<int>(co.integer("samples", k.samples, 4, 4096));
-  cfg.convergence = q.choice("convergence", "max_ratio", {"max_ratio", "sum_ratio"}) == "max_ratio"
-                        ? QLawConvergence::max_ratio
-                        : QLawConvergence::sum_ratio;
-  cfg.exact_hk_max = q.boolean("exact_hk_max", cfg.exact_hk_max);
-  try {
-    const QLaw law(cfg);  // its own checks, as a backstop of the ones above
-  } catch (const InputError& e) {
-    q.fail_table(e.field(), e.value(), "rejected by the Q-law (QLawConfig::" + e.field() + "): " + e.valid());
-  }
-}
-
-/// The value and tolerance of one targeted element's table ({ value = ..., tol = ... }) of a DAG or
-/// Kluever law: key is the file's (a_km, e, i_deg, raan_deg, argp_deg), scale its unit -> the
-/// law's (deg -> rad for the angles). One copy of the per-element checks for both laws.
-void read_element_target(const Table& t, const std::string& key, double scale, double& value, double& tol) {
-  if (key == "a_km")
-    value = t.number("value", required, positive, kPositive);
-  else if (key == "e")
-    value = t.number(
-        "value", required, [](double v) { return v >= 0.0 && v < 1.0 - 1e-6; }, "must be a number in [0, 1)");
-  else if (key == "i_deg")
-    value =
-        t.number(
-            "value", required, [](double v) { return v >= 0.0 && v <= 180.0; }, "must be a number in [0, 180] deg") *
-        scale;
-  else
-    value = t.number("value", required, any_value, std::string(kFinite) + " (deg)") * scale;
-  tol = t.number("tol", required, positive, std::string(kPositive) + (scale != 1.0 ? " (deg)" : "")) * scale;
-}
-
-void read_dag(const Table& top, BatchCaseSpec& c) {
-  top.require_table("dag",
-                    "must be a table with at least one target, e.g. a_km = { value = ..., tol = ... } (law = \"dag\")");
-  const Table d = top.sub("dag");
-  DagParams& p = c.dag;
-  p.mu_km3_s2 = c.mu_km3_s2();
-  p.initial = c.elements;
-  struct Slot {
-    const char* key;
-    DagTarget* target;
-    double scale;  // file unit -> rad for the angles
-  };
-  const Slot slots[5] = {{"a_km", &p.a_km, 1.0},
-                         {"e", &p.e, 1.0},
-                         {"i_deg", &p.i_rad, rad_per_deg},
-                         {"raan_deg", &p.raan_rad, rad_per_deg},
-                         {"argp_deg", &p.argp_rad, rad_per_deg}};
-  bool any = false;
-  for (const Slot& s : slots) {
-    const Table t = d.sub(s.key);
-    if (!t.present() || !t.boolean("on", true)) continue;
-    DagTarget& g = *s.target;
-    g.on = true;
-    read_element_target(t, s.key, s.scale, g.value, g.tol);
-    g.weight = t.number("weight", 1.0, non_negative, kNonNegative);
-    g.eta_min = t.number(
-        "eta_min", 0.0, [](double v) { return v >= 0.0 && v <= 1.0; }, "must be a number in [0, 1]");
-    any = true;
-  }
-  if (!any)
-    d.fail_table("a_km", "missing",
-                 "at least one target (a_km, e, i_deg, raan_deg, argp_deg) = { value = ..., tol = ... } must be on");
-  p.blend = d.choice("blend", "published", {"published", "efficiency_weighted"}) == "published"
-                ? DagBlend::published
-                : DagBlend::efficiency_weighted;
-  p.hold_band = d.number("hold_band", p.hold_band, positive, kPositive);
-  p.phase_reg = d.number("phase_reg", p.phase_reg, non_negative, kNonNegative);
-  p.blend_eta_min = d.number(
-      "blend_eta_min", p.blend_eta_min, [](double v) { return v >= 0.0 && v < 1.0; }, "must be a number in [0, 1)");
-  try {
-    const Dag law(p);
-  } catch (const InputError& e) {
-    // the Dag's field names are DagParams' (i_rad.value, argp_rad.on, initial.e): name the file's key
-    std::string key = e.field();
-    for (const char* angle : {"i", "raan", "argp"})
-      if (key.starts_with(std::string(angle) + "_rad"))
-        key = std::string(angle) + "_deg" + key.substr(std::strlen(angle) + 4);
-    d.fail_table(key, e.value(), "rejected by the DAG (DagParams::" + e.field() + ", angles in rad): " + e.valid());
-  }
-}
-
-void read_kluever(const Table& top, BatchCaseSpec& c) {
-  top.require_table(
-      "kluever",
-      "must be a table with at least one target, e.g. a_km = { value = ..., tol = ... } (law = \"kluever\")");
-  const Table d = top.sub("kluever");
-  KlueverParams& p = c.kluever;
-  p.mu_km3_s2 = c.mu_km3_s2();
-  struct Slot {
-    const char* key;
-    KlueverTarget* target;
-    double scale;  // file unit -> rad for the inclination
-  };
-  const Slot slots[3] = {{"a_km", &p.a_km, 1.0}, {"e", &p.e, 1.0}, {"i_deg", &p.i_rad, rad_per_deg}};
-  bool any = false;
-  for (const Slot& s : slots) {
-    const Table t = d.sub(s.key);
-    if (!t.present() || !t.boolean("on", true)) continue;
-    KlueverTarget& g = *s.target;
-    g.on = true;
-    read_element_target(t, s.key, s.scale, g.value, g.tol);
-    g.weight = t.number("weight", 1.0, positive, kPositive);
-    any = true;
-  }
-  if (!any)
-    d.fail_table("a_km", "missing", "at least one target (a_km, e, i_deg) = { value = ..., tol = ... } must be on");
-  p.hold_band = d.number("hold_band", p.hold_band, positive, kPositive);
-  try {
-    const Kluever law(p);  // its own checks, as a backstop of the ones above
-  } catch (const InputError& e) {
-    std::string key = e.field();
-    if (key.starts_with("i_rad")) key = "i_deg" + key.substr(5);
-    d.fail_table(key, e.value(),
-                 "rejected by the Kluever law (KlueverParams::" + e.field() + ", angles in rad): " + e.valid());
-  }
-}
-
 void read_scheme(const Table& top, BatchCaseSpec& c) {
   c.scheme = top.choice("scheme", "held", {"held", "adaptive"}) == "held" ? BatchScheme::held : BatchScheme::adaptive;
   ode::Settings& st = c.settings;
@@ -472,16 +291,13 @@ BatchCaseSpec read_case(const toml::table& own, std::size_t index, const toml::t
   top.set_note(note);
   top.hide_defaults_if_own_has(kStateForms, kStateForms);
   BatchCaseSpec c;
-  const std::string law = top.choice("law", required, {"qlaw", "dag", "kluever", "coast"});
-  c.law = law == "qlaw"      ? BatchLaw::qlaw
-          : law == "dag"     ? BatchLaw::dag
-          : law == "kluever" ? BatchLaw::kluever
-                             : BatchLaw::coast;
-  const bool thrusting = c.law != BatchLaw::coast;
+  const std::string law = top.choice("law", required, Keys(kLawNames.begin(), kLawNames.end()));
+  law_of_name(law, c.law);
+  const bool thrusting = thrusts(c.law);
   // a law table of the case's own that its law does not use is a mistake (the defaults may hold both)
-  for (const char* other : {"qlaw", "dag", "kluever"})
-    if (own.get(other) && law != other)
-      top.fail(other, "belongs to law = \"" + std::string(other) + "\"; this case has law = \"" + law + "\"");
+  for (const Schema& other : law_table_schema(LawTargets::table))
+    if (own.get(other.key) && law != other.key)
+      top.fail(other.key, "belongs to law = \"" + other.key + "\"; this case has law = \"" + law + "\"");
 
   const std::string epoch_valid = "must be an ISO 8601 UTC date and time, e.g. \"2022-01-20T06:15:00\"";
   c.epoch_utc = top.string("epoch_utc", std::string(), epoch_valid);
@@ -496,9 +312,8 @@ BatchCaseSpec read_case(const toml::table& own, std::size_t index, const toml::t
   read_state(top, c);
   read_spacecraft(top, c, thrusting);
   if (thrusting) read_thruster(top, c);
-  if (c.law == BatchLaw::qlaw) read_qlaw(top, c);
-  if (c.law == BatchLaw::dag) read_dag(top, c);
-  if (c.law == BatchLaw::kluever) read_kluever(top, c);
+  set_mu(c.law, c.mu_km3_s2());
+  read_law_table(top, c.law, LawTargets::table, c.elements);
   read_scheme(top, c);
 
   c.duration_s = top.number("duration_s", required, positive, std::string(kPositive) + " (s; the time limit)");
@@ -614,7 +429,7 @@ BatchFile load_batch_file(const std::string& path) { return parse_batch_file(tom
 
 std::string prototype_key(const BatchCaseSpec& c) {
   std::string k =
-      fmt::format("law={};forces={};epoch={};floor={};record={};scheme={};max_steps={}", to_string(c.law), c.forces_key,
+      fmt::format("law={};forces={};epoch={};floor={};record={};scheme={};max_steps={}", law_name(c.law), c.forces_key,
                   c.epoch_tt_s, c.altitude_floor_km, c.record_every_s, to_string(c.scheme), c.settings.max_steps);
   k += fmt::format(";escape={}", c.settings.escape_radius_km);
   const ode::Settings& s = c.settings;
@@ -623,8 +438,8 @@ std::string prototype_key(const BatchCaseSpec& c) {
                      s.hold_direction, s.locate_switches, s.hold_tol);
   else
     k += fmt::format(";rtol={};atol={}", s.rtol, s.atol);
-  if (c.law == BatchLaw::qlaw) {
-    const QLawConfig& q = c.qlaw;
+  if (const auto* qs = std::get_if<QLawSpec>(&c.law)) {
+    const QLawConfig& q = qs->config;
     // weights and thresholds are per lane (GuidedSystem::set_law_lane): only which are on counts
     std::string on;
     for (double w : q.weights) on += w > 0.0 ? '1' : '0';
@@ -634,10 +449,10 @@ std::string prototype_key(const BatchCaseSpec& c) {
         q.shaping.n, q.shaping.r, q.shaping.b, q.shaping.k, q.shaping.w_p, q.shaping.rp_min_km,
         q.coasting.eta_abs > 0.0, q.coasting.eta_rel > 0.0, q.coasting.samples, static_cast<int>(q.convergence),
         q.exact_hk_max);
-  } else if (c.law == BatchLaw::dag) {
+  } else if (const auto* ds = std::get_if<DagSpec>(&c.law)) {
     // weights, thresholds and the start (initial elements) are per lane: only whether any
     // threshold is on counts
-    const DagParams& p = c.dag;
+    const DagParams& p = ds->params;
     bool any_threshold = false;
     for (const DagTarget* t : {&p.a_km, &p.e, &p.i_rad, &p.raan_rad, &p.argp_rad}) {
       k += t->on ? fmt::format(";t={},{}", t->value, t->tol) : std::string(";t=off");
@@ -646,12 +461,21 @@ std::string prototype_key(const BatchCaseSpec& c) {
     k += fmt::format(";thresholds={}", any_threshold);
     k += fmt::format(";blend={};band={};reg={};beta={}", static_cast<int>(p.blend), p.hold_band, p.phase_reg,
                      p.blend_eta_min);
-  } else if (c.law == BatchLaw::kluever) {
+  } else if (const auto* ks = std::get_if<KlueverSpec>(&c.law)) {
     // no per-lane parameters: the whole configuration
-    const KlueverParams& p = c.kluever;
+    const KlueverParams& p = ks->params;
     for (const KlueverTarget* t : {&p.a_km, &p.e, &p.i_rad})
       k += t->on ? fmt::format(";t={},{},{}", t->value, t->tol, t->weight) : std::string(";t=off");
     k += fmt::format(";band={}", p.hold_band);
+  } else if (const auto* cs = std::get_if<QLawKeplerianSpec>(&c.law)) {
+    // no per-lane parameters: the whole configuration
+    const QLawKeplerianConfig& q = cs->config;
+    k += fmt::format(
+        ";target={},{},{},{},{};w={};tol={};shaping={},{},{},{},{},{},{};coast={},{},{};conv={};floors={},{}",
+        q.target.a_km, q.target.e, q.target.i, q.target.raan, q.target.argp, fmt::join(q.weights, ","),
+        fmt::join(q.tolerances, ","), q.shaping.m, q.shaping.n, q.shaping.r, q.shaping.b, q.shaping.k, q.shaping.w_p,
+        q.shaping.rp_min_km, q.coasting.eta_abs, q.coasting.eta_rel, q.coasting.samples,
+        static_cast<int>(q.convergence), q.e_floor, q.sin_i_floor);
   }
   return k;
 }

@@ -25,7 +25,8 @@
 //                       point mass of gravitational parameter mu_km3_s2 and body radius re_km
 //                       (default 0: canonical units, where a km is a length unit and thrust_n
 //                       x 1e-3 / mass_kg is the acceleration in length units per time unit^2)
-//     law = "qlaw" | "dag" | "kluever" | "coast", with the law's table:
+//     law = "qlaw" | "qlaw-keplerian" | "dag" | "kluever" | "coast", with the law's table, read by the
+//       one law reader (studies/scenario/law_tables.hpp, shared with the scenario's [phase.law]):
 //       qlaw = {target = {a_km, f, g, h, k}, weights = {a, f, g, h, k},
 //               tolerances = {a_km, f, g, h, k}, shaping = {m, n, r, b, k, w_p, rp_min_km},
 //               coasting = {eta_abs, eta_rel, samples}, convergence = "max_ratio" | "sum_ratio",
@@ -36,6 +37,10 @@
 //              DagParams (core/guidance/dag.hpp); the angles' value and tol in degrees; a target
 //              table switches that element on (on = false switches an inherited one off); the
 //              law's initial elements are the case's initial orbit
+//       qlaw-keplerian = {target = {a_km, e, i_deg, raan_deg, argp_deg}, weights = {a, e, i, raan,
+//              argp}, tolerances = {a_km, e, i_deg, raan_deg, argp_deg}, shaping, coasting (as the
+//              qlaw's), convergence, e_floor, sin_i_floor}: QLawKeplerianConfig (core/guidance/
+//              qlaw_keplerian.hpp), Petropoulos's Q-law in classical elements; angles in degrees
 //       kluever = {a_km, e, i_deg = {value, tol, weight, on}, hold_band}: KlueverParams
 //              (core/guidance/kluever.hpp); i_deg's value and tol in degrees; weight > 0
 //              (default 1); a target table switches that element on; the law always thrusts
@@ -76,13 +81,12 @@
 #include "core/guidance/kluever.hpp"
 #include "core/guidance/qlaw.hpp"
 #include "core/integrators/rk_engine.hpp"
+#include "studies/legs/law_spec.hpp"
 
 namespace lotus::studies {
 
-enum class BatchLaw { qlaw, dag, coast, kluever };
 enum class BatchScheme { held, adaptive };
 
-std::string_view to_string(BatchLaw law);
 std::string_view to_string(BatchScheme scheme);
 
 /// One case, validated: every value the system prototype and the loader need.
@@ -101,10 +105,8 @@ struct BatchCaseSpec {
   std::string forces_key;  ///< what the forces were built from (preset, epoch, surfaces or mu, re)
   double altitude_floor_km = 0.0;
 
-  BatchLaw law = BatchLaw::coast;
-  QLawConfig qlaw{};
-  DagParams dag{};
-  KlueverParams kluever{};
+  /// The law and its settings (studies/legs/law_spec.hpp; law_name(law) is the file's `law`).
+  LawSettings law{};
 
   BatchScheme scheme = BatchScheme::held;
   ode::Settings settings{};

@@ -33,6 +33,7 @@ struct CaseSetup {
   double rate_rad_s = 0.0;     ///< the node's rate (moving), else NaN
   Keplerian<double> k0{};      ///< osculating start
   LawSpec law;
+  LawSettings settings;  ///< the law's spec with the design's weights and threshold (apply_design)
   double thrust_n = 0.0, mdot_kg_s = 0.0;
 };
 
@@ -45,12 +46,17 @@ struct Request {
 
 template <class Law>
 bool shares_pack(const Law& proto, const Law& other) {
-  try {
-    auto lp = proto.template lane_params<double>();
-    proto.set_lane_params(lp, 0, other);
-    return true;
-  } catch (const InputError&) {
+  // a law without per-lane values flies each case in a pack of its own
+  if constexpr (!GuidedSystem<dvec, Law>::has_lane_params) {
     return false;
+  } else {
+    try {
+      auto lp = proto.template lane_params<double>();
+      proto.set_lane_params(lp, 0, other);
+      return true;
+    } catch (const InputError&) {
+      return false;
+    }
   }
 }
 
@@ -90,7 +96,7 @@ std::vector<batch::CaseResult<7>> fly_round(const TransferLeg& leg, const std::v
         [&](Sys& sys, int l, std::size_t j) {
           const std::size_t k = gr[j];
           const CaseSetup& c = cases[reqs[k].c];
-          sys.set_law_lane(l, laws[k]);
+          if constexpr (Sys::has_lane_params) sys.set_law_lane(l, laws[k]);
           set_lane(sys.thrust_n, l, c.thrust_n);
           set_lane(sys.mdot_kg_s, l, c.mdot_kg_s);
           set_lane(sys.dry_mass_kg, l, 1e-3 * c.start.mass_kg);
@@ -210,8 +216,14 @@ TransferLeg make_transfer_leg(const Scenario& sc, std::size_t phase_index, const
 
 std::vector<LegFlight> fly_legs(const TransferLeg& leg, const std::string& method, bool moving_node,
                                 const std::vector<LegDesign>& designs) {
+  if (!is_leg_law(method)) throw InputError(kWhere, "method", method, "must be dag | qlaw | qlaw-keplerian | kluever");
+  return fly_legs(leg, leg_law_settings(leg.phase.law, method), moving_node, designs);
+}
+
+std::vector<LegFlight> fly_legs(const TransferLeg& leg, const LawSettings& spec, bool moving_node,
+                                const std::vector<LegDesign>& designs) {
   // ---- input (as fly_transfer_leg) ----
-  if (method != "dag" && method != "qlaw") throw InputError(kWhere, "method", method, "must be dag | qlaw");
+  const bool is_qlaw = std::holds_alternative<QLawSpec>(spec), is_dag = std::holds_alternative<DagSpec>(spec);
   require_positive(kWhere, "thruster.isp_s", leg.thruster.isp_s);
   require_positive(kWhere, "start.mass_kg", leg.start.mass_kg);
   leg.forces.validate(kWhere);
@@ -223,12 +235,12 @@ std::vector<LegFlight> fly_legs(const TransferLeg& leg, const std::string& metho
   require_positive(kWhere, "law.a_tol_km", law.a_tol_km);
   require_positive(kWhere, "law.e_tol", law.e_tol);
   require_positive(kWhere, "law.i_tol_deg", law.i_tol_deg);
-  if (method == "qlaw" && !(leg.target.i < pi - 1e-3))
+  if (is_qlaw && !(leg.target.i < pi - 1e-3))
     throw InputError(kWhere, "target.i", to_text(leg.target.i),
                      "must be < pi - 1e-3 rad for the qlaw (prograde equinoctial elements, singular at 180 deg)");
   const double i_tol = law.i_tol_deg * rad_per_deg;
   const bool moving = moving_node && leg.has_j2;
-  if (moving && method == "dag" && std::sin(leg.target.i) <= std::sin(std::min(i_tol, 0.5 * pi)))
+  if (moving && is_dag && std::sin(leg.target.i) <= std::sin(std::min(i_tol, 0.5 * pi)))
     throw InputError(kWhere, "moving_node", "true", "needs a non-equatorial target (its RAAN is undefined)");
   for (std::size_t k = 0; k < designs.size(); ++k) {
     const std::string f = "designs[" + std::to_string(k) + "]";
@@ -290,6 +302,8 @@ std::vector<LegFlight> fly_legs(const TransferLeg& leg, const std::string& metho
     c.law.w_a = d.w_a;
     c.law.w_e = d.w_e;
     c.law.w_i = d.w_i;
+    c.settings = spec;
+    apply_design(c.settings, d.eta_min, d.w_a, d.w_e, d.w_i);
     c.thrust_n = d.thrust_n;
     // the mass flow follows the thrust: mdot = F / (Isp g0) (fly_transfer_leg's set_up)
     c.mdot_kg_s = d.thrust_n / (leg.thruster.isp_s * g0_m_s2);
@@ -300,37 +314,18 @@ std::vector<LegFlight> fly_legs(const TransferLeg& leg, const std::string& metho
   // ---- the flights: the law of fly_transfer_leg (mean steering and stop under J2) ----
   const bool mean_stop = leg.forces.field ? leg.forces.field->gravity->degree() >= 2 : leg.forces.gravity.n_max >= 2;
   const double mu = leg.mu, j2 = leg.forces.gravity.model.j[2], re_km = leg.forces.gravity.model.re_km;
-  if (method == "dag") {
-    auto dag = [&](const CaseSetup& c, double raan_t, bool raan_on) {
-      return Dag(leg_dag_params(c.law, mu, c.k0, c.target, raan_t, raan_on));
-    };
-    if (mean_stop) {
-      using L = MeanConvergence<MeanSteering<Dag>>;
-      fly_rounds<L>(
-          leg, cases, ok, moving,
-          [&](const CaseSetup& c, double raan_t, bool raan_on) {
-            return L(MeanSteering<Dag>(dag(c, raan_t, raan_on), re_km, j2), re_km, j2,
-                     leg_mean_targets(c.law, c.target, raan_t, raan_on));
-          },
-          res);
-    } else {
-      fly_rounds<Dag>(leg, cases, ok, moving, dag, res);
-    }
-  } else if (mean_stop) {
-    using L = MeanConvergence<MeanSteering<QLaw>>;
+  // The law objects of fly_transfer_leg (leg_laws.hpp with_leg_law: mean steering and stop under
+  // J2), one type per law, each case's aimed at its RAAN of the round.
+  with_leg_law(spec, LegForm{mean_stop, re_km, j2}, [&](auto make) {
+    using L = decltype(make(spec, law, LegAim{}));
     fly_rounds<L>(
         leg, cases, ok, moving,
         [&](const CaseSetup& c, double raan_t, bool raan_on) {
-          return L(MeanSteering<QLaw>(QLaw(leg_qlaw_config(c.law, mu, c.target, raan_t)), re_km, j2), re_km, j2,
-                   leg_mean_targets(c.law, c.target, raan_t, raan_on));
+          const LegAim aim{mu, c.k0, c.target, raan_t, raan_on};
+          return make(aim_law(c.settings, aim), c.law, aim);
         },
         res);
-  } else {
-    fly_rounds<LegQLaw>(
-        leg, cases, ok, moving,
-        [&](const CaseSetup& c, double raan_t, bool raan_on) { return LegQLaw(c.law, mu, c.target, raan_t, raan_on); },
-        res);
-  }
+  });
   return res;
 }
 

@@ -38,6 +38,7 @@
 #include "core/dynamics/force_model.hpp"
 #include "core/elements/elements.hpp"
 #include "core/integrators/outcome.hpp"
+#include "studies/legs/law_spec.hpp"
 #include "studies/mission/flight.hpp"
 #include "studies/mission/guided_leg.hpp"
 #include "studies/mission/leg_setup.hpp"
@@ -90,10 +91,15 @@ struct LegFlight {
   bool converged() const { return failure.empty() && outcome == Outcome::converged; }
 };
 
-/// Flies every design with `method` ("dag" | "qlaw"); moving_node: aim at the debris's moving
-/// node (see above; without J2 the node does not move and the flag changes nothing). Results by
-/// index, bit-identical whatever the thread count (the batch engine's rule). Bad input is an
-/// InputError; a case that cannot be flown otherwise gets `failure`.
+/// Flies every design with the law spec `law` (a leg law: dag, qlaw, qlaw-keplerian, kluever;
+/// each design's eta_min and weights over it, leg_laws.hpp apply_design); moving_node: aim at the
+/// debris's moving node (see above; without J2 the node does not move and the flag changes
+/// nothing). Results by index, bit-identical whatever the thread count (the batch engine's rule).
+/// Bad input is an InputError; a case that cannot be flown otherwise gets `failure`. A law
+/// without per-lane values (qlaw-keplerian, kluever) flies each case in a pack of its own.
+std::vector<LegFlight> fly_legs(const TransferLeg& leg, const LawSettings& law, bool moving_node,
+                                const std::vector<LegDesign>& designs);
+/// The same with the phase's law named `method` (leg_laws.hpp leg_law_settings).
 std::vector<LegFlight> fly_legs(const TransferLeg& leg, const std::string& method, bool moving_node,
                                 const std::vector<LegDesign>& designs);
 

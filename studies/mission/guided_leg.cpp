@@ -257,8 +257,8 @@ LegOutput fly_transfer_leg(const std::string& method, const PhaseSpec& phase, co
                            double finite_half_arc_deg, double target_raan_rate_rad_s, const LegTolerances& tol) {
   const auto leg_settings = [&tol] { return leg_integrator_settings(tol); };
   // ---- input ----
-  if (method != "dag" && method != "qlaw" && method != "finite-burn")
-    throw InputError(kWhere, "method", method, "must be dag | qlaw | finite-burn");
+  if (!is_leg_law(method) && method != "finite-burn")
+    throw InputError(kWhere, "method", method, "must be dag | qlaw | qlaw-keplerian | kluever | finite-burn");
   require_positive(kWhere, "sample_s", sample_s);
   require_positive(kWhere, "thruster.thrust_n", thruster.thrust_n);
   require_positive(kWhere, "thruster.isp_s", thruster.isp_s);
@@ -289,7 +289,13 @@ LegOutput fly_transfer_leg(const std::string& method, const PhaseSpec& phase, co
   Grid grid{sample_s, static_cast<long>(std::ceil(start.t_s / sample_s)) - 1, &out.history};
   const Y y0 = y_of(start.state, start.mass_kg);
 
-  if (method == "dag" || method == "qlaw") {
+  if (is_leg_law(method)) {
+    // The law spec (the phase's [phase.law.<law>] table or its shorthand, leg_laws.hpp), chosen
+    // once by the method's name; from here on the variant says which law flies.
+    const LawSettings spec = leg_law_settings(law, method);
+    const bool is_dag = std::holds_alternative<DagSpec>(spec);
+    const bool is_qlaw = std::holds_alternative<QLawSpec>(spec);
+    const bool holds_raan = is_qlaw || std::holds_alternative<QLawKeplerianSpec>(spec);
     require_positive(kWhere, "law.a_tol_km", law.a_tol_km);
     require_positive(kWhere, "law.e_tol", law.e_tol);
     require_positive(kWhere, "law.i_tol_deg", law.i_tol_deg);
@@ -307,60 +313,41 @@ LegOutput fly_transfer_leg(const std::string& method, const PhaseSpec& phase, co
     // the leg as without the moving node (bit for bit).
     const auto flight = [&](double raan_t, bool raan_on, std::vector<HistoryRow>& hist) -> FlightEnd {
       Grid g{sample_s, static_cast<long>(std::ceil(start.t_s / sample_s)) - 1, &hist};
-      const MeanTargets mean_targets = leg_mean_targets(law, target, raan_t, raan_on);
-      if (method == "dag") {
-        // With raan_on leg_dag_params (studies/legs/leg_laws.hpp) also targets the RAAN, with the
-        // efficiency-weighted blend. Why: with i and RAAN both targeted the published blend's out-of-plane part is
-        // R_i sgn(cos u) + R_RAAN sgn(sin u): it jumps at four points of each revolution and,
-        // measured on the mission leg under J2, chattered to the step limit (288,000 steps,
-        // 1.12 d). The efficiency-weighted blend makes it R_i cos u + R_RAAN sin u (eta_i =
-        // |cos u|, eta_RAAN = |sin u| near a circle): continuous, the thrust of a plane rotation
-        // about the combined node line (dag.hpp, DagBlend). Measured (J2, mission leg)
-        // with that blend alone: flight 2 (RAAN 142.2131 deg) chattered to the step limit at 1.823 d,
-        // 782.57 m/s, mean i 0.019 deg short, plane angle 0.0189 deg (hold_band 0.5 and 2 the same).
-        // Cause: a, e converged, the command is pure cross-track, +-C with the sign of
-        // R_i cos u + R_RAAN sin u; the thrust turns the plane error and so moves that zero, and
-        // once the plane error is below (f / v) / n (0.03 deg here) the zero attracts from both
-        // sides: a sliding mode (beta flipping every step) that rotates the error with u at constant
-        // size. Fix: coast where the blend efficiency is below kBlendEtaMin (DagParams::
-        // blend_eta_min). Measured: 3 re-flights, stop settled, 1.973 d, 689.84 m/s, 1,388 steps,
-        // plane angle 0.0134 deg (0.5: 644.21 m/s, 2.243 d; 0.7: 630.51 m/s, 2.920 d: more coasting,
-        // less delta-v, later).
-        const DagParams p = leg_dag_params(law, mu, k0, target, raan_t, raan_on);
-        if (mean_stop) {
-          using L = MeanConvergence<MeanSteering<Dag>>;
-          GuidedSystem<double, L> sys;
-          set_up(sys, forces, epoch_tt_s, thruster, start.t_s);
-          sys.law = L(MeanSteering<Dag>(Dag(p), re_km, j2), re_km, j2, mean_targets);
-          sys.dry_mass_kg = 1e-3 * start.mass_kg;
-          return fly(sys, start.t_s, y0, t_end, g, leg_settings());
-        }
-        GuidedSystem<double, Dag> sys;
+      // The law object (leg_laws.hpp with_leg_law): under J2 the mean steering and stop; without
+      // J2 the DAG and Kluever with their own stop, the Q-laws inside LegStop.
+      // With raan_on the DAG also targets the RAAN, with the efficiency-weighted blend (leg_laws.hpp
+      // aim_law). Why: with i and RAAN both targeted the published blend's out-of-plane part is
+      // R_i sgn(cos u) + R_RAAN sgn(sin u): it jumps at four points of each revolution and,
+      // measured on the mission leg under J2, chattered to the step limit (288,000 steps,
+      // 1.12 d). The efficiency-weighted blend makes it R_i cos u + R_RAAN sin u (eta_i =
+      // |cos u|, eta_RAAN = |sin u| near a circle): continuous, the thrust of a plane rotation
+      // about the combined node line (dag.hpp, DagBlend). Measured (J2, mission leg)
+      // with that blend alone: flight 2 (RAAN 142.2131 deg) chattered to the step limit at 1.823 d,
+      // 782.57 m/s, mean i 0.019 deg short, plane angle 0.0189 deg (hold_band 0.5 and 2 the same).
+      // Cause: a, e converged, the command is pure cross-track, +-C with the sign of
+      // R_i cos u + R_RAAN sin u; the thrust turns the plane error and so moves that zero, and
+      // once the plane error is below (f / v) / n (0.03 deg here) the zero attracts from both
+      // sides: a sliding mode (beta flipping every step) that rotates the error with u at constant
+      // size. Fix: coast where the blend efficiency is below kBlendEtaMin (DagParams::
+      // blend_eta_min). Measured: 3 re-flights, stop settled, 1.973 d, 689.84 m/s, 1,388 steps,
+      // plane angle 0.0134 deg (0.5: 644.21 m/s, 2.243 d; 0.7: 630.51 m/s, 2.920 d: more coasting,
+      // less delta-v, later).
+      const LegAim aim{mu, k0, target, raan_t, raan_on};
+      FlightEnd end;
+      with_leg_law(spec, LegForm{mean_stop, re_km, j2}, [&](auto make) {
+        auto flown = make(aim_law(spec, aim), law, aim);
+        GuidedSystem<double, decltype(flown)> sys;
         set_up(sys, forces, epoch_tt_s, thruster, start.t_s);
-        sys.law = Dag(p);
+        sys.law = std::move(flown);
         sys.dry_mass_kg = 1e-3 * start.mass_kg;
-        return fly(sys, start.t_s, y0, t_end, g, leg_settings());
-      }
-      const QLawConfig c = leg_qlaw_config(law, mu, target, raan_t);
-      if (mean_stop) {
-        // The same stop as LegQLaw's, on mean elements; steering on the mean orbit.
-        using L = MeanConvergence<MeanSteering<QLaw>>;
-        GuidedSystem<double, L> sys;
-        set_up(sys, forces, epoch_tt_s, thruster, start.t_s);
-        sys.law = L(MeanSteering<QLaw>(QLaw(c), re_km, j2), re_km, j2, mean_targets);
-        sys.dry_mass_kg = 1e-3 * start.mass_kg;
-        return fly(sys, start.t_s, y0, t_end, g, leg_settings());
-      }
-      GuidedSystem<double, LegQLaw> sys;
-      set_up(sys, forces, epoch_tt_s, thruster, start.t_s);
-      sys.law = LegQLaw(law, mu, target, raan_t, raan_on);
-      sys.dry_mass_kg = 1e-3 * start.mass_kg;
-      return fly(sys, start.t_s, y0, t_end, g, leg_settings());
+        end = fly(sys, start.t_s, y0, t_end, g, leg_settings());
+      });
+      return end;
     };
-    if (method == "qlaw" && !(target.i < pi - 1e-3))
+    if (is_qlaw && !(target.i < pi - 1e-3))
       throw InputError(kWhere, "target.i", to_text(target.i),
                        "must be < pi - 1e-3 rad for the qlaw (prograde equinoctial elements, singular at 180 deg)");
-    if (moving && (method == "dag") && std::sin(target.i) <= std::sin(std::min(i_tol, 0.5 * pi)))
+    if (moving && is_dag && std::sin(target.i) <= std::sin(std::min(i_tol, 0.5 * pi)))
       throw InputError(kWhere, "target_raan_rate_rad_s", to_text(target_raan_rate_rad_s),
                        "needs a non-equatorial target (its RAAN is undefined): leave it NaN");
     // Fixed-point iteration on the arrival time (moving node): flight 0 as without it; then the
@@ -374,7 +361,7 @@ LegOutput fly_transfer_leg(const std::string& method, const PhaseSpec& phase, co
     bool settled = !moving;
     std::string iter_text;
     if (moving) {
-      iter_text = fmt::format("flight 0 (RAAN {}) stop {:.1f} s", method == "dag" ? "free" : "held", f.t_s);
+      iter_text = fmt::format("flight 0 (RAAN {}) stop {:.1f} s", holds_raan ? "held" : "free", f.t_s);
       for (int k = 1; k <= kMaxIter && f.outcome == Outcome::converged; ++k) {
         const double t_guess = f.t_s;
         raan_used = target.raan + target_raan_rate_rad_s * (t_guess - start.t_s);
@@ -390,7 +377,7 @@ LegOutput fly_transfer_leg(const std::string& method, const PhaseSpec& phase, co
         }
       }
     }
-    if (method == "qlaw") {
+    if (holds_raan) {
       const Keplerian<double> kf = cartesian_to_keplerian(state_of(f.y), mu);
       r.notes.push_back(fmt::format(
           "Q-law steers towards the target plane at RAAN {:.3f} deg (holds it); RAAN at the "

@@ -2,11 +2,14 @@
 // A mission scenario: what `lotus run FILE` reads (studies/scenario/scenario_file.hpp parses and
 // validates the TOML; studies/scenarios/debris_chase.toml is the reference file). Plain values in
 // the units their names carry; angles in degrees where the name says `_deg`.
+#include <memory>
 #include <optional>
 #include <string>
 #include <vector>
 
 namespace lotus::studies {
+
+struct LawTables;  // studies/legs/law_spec.hpp
 
 /// An orbit given by classical elements (a, e, i, RAAN, argp, true anomaly at the epoch) or by a
 /// two-line element set (SGP4, TEME -> GCRF at the scenario epoch).
@@ -55,17 +58,23 @@ struct PropagatorSpec {
   double mu_km3_s2 = 0.0, re_km = 0.0;
 };
 
-/// Guidance-law settings of a low-thrust transfer (DAG and Q-law), targets a, e, i.
+/// Guidance-law settings of a low-thrust transfer, targets a, e, i: the leg's stop (tolerances,
+/// max_duration_s) and the shorthand every law's spec is expanded from (studies/legs/leg_laws.hpp
+/// leg_law_settings), unless the phase gave that law's own table.
 struct LawSpec {
   double a_tol_km = 1.0, e_tol = 5e-4, i_tol_deg = 0.01;
   double w_a = 1.0, w_e = 1.0, w_i = 1.0;
   double eta_min = 0.0;   ///< DAG efficiency threshold; Q-law relative effectivity threshold
   double qlaw_k = 100.0;  ///< Q-law penalty sharpness
   double max_duration_s = 30 * 86400.0;
+  /// The laws whose table [phase.law.<law>] the scenario gave (qlaw, qlaw-keplerian, dag,
+  /// kluever: studies/scenario/law_tables.hpp), each read over the shorthand above; null: none.
+  std::shared_ptr<const LawTables> tables;
 };
 
 /// One phase of the sequence.
-///  kind "transfer": method impulsive | finite-burn | dag | qlaw; `compare` lists other methods
+///  kind "transfer": method impulsive | finite-burn | dag | qlaw | qlaw-keplerian | kluever;
+///    `compare` lists other methods
 ///    flown from the same start and reported beside it (the sequence goes on with `method`).
 ///  kind "chase": method cw-vbar (phasing to the first hold point, CW hops along V-bar, each
 ///    targeted on the nonlinear propagator, closed-loop terminal hop, hold).
@@ -82,7 +91,7 @@ struct PhaseSpec {
   std::string plane_change = "separate";  ///< separate | at-second-burn | optimal-split
   std::string first_burn = "perigee";     ///< perigee | apogee : where the first Hohmann burn is
   double coast_before_s = 0.0;            ///< free flight before the phase's first action
-  LawSpec law;                            ///< dag / qlaw
+  LawSpec law;                            ///< dag / qlaw / qlaw-keplerian / kluever
   // chase
   std::vector<double> hops_in_track_m;  ///< V-bar aim points (chaser - target, in-track, m), far to near
   double hop_duration_s = 0.0;          ///< each CW hop's transfer time (0: half an orbit)

@@ -15,6 +15,12 @@ namespace lotus::studies {
 
 inline void add_pareto_options(CLI::App* pareto, ParetoOptions& opt) {
   pareto
+      ->add_option("--laws", opt.laws,
+                   "The laws whose fronts are flown, each once: dag, qlaw, qlaw-keplerian, kluever (settings: the "
+                   "scenario's [phase.law] and its law tables)")
+      ->delimiter(',')
+      ->capture_default_str();
+  pareto
       ->add_option("--qlaw-node", opt.qlaw_node,
                    "The Q-law's target node under J2: moving (the debris's node at its J2 rate, re-flown to the stop "
                    "time, as lotus run) | fixed (the epoch's RAAN held)")

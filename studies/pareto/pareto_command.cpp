@@ -29,6 +29,7 @@
 #include "optim/moo/pareto.hpp"
 #include "optim/nlopt/nlopt_solver.hpp"
 #include "studies/forces/presets.hpp"
+#include "studies/legs/leg_laws.hpp"
 #include "studies/legs/transfer_leg.hpp"
 #include "studies/mission/flight.hpp"
 #include "studies/mission/guided_leg.hpp"
@@ -51,6 +52,7 @@ constexpr double kWeightLo = 0.2, kWeightHi = 3.0;
 std::array<double, 2> eta_bounds(const std::string& law) {
   return law == "dag" ? std::array<double, 2>{0.0, 0.95} : std::array<double, 2>{0.0, 0.9};
 }
+constexpr const char* kLawsValid = "dag | qlaw | qlaw-keplerian | kluever";
 
 /// A flag's value: "V" (lo = hi = V) or "LO:HI"; "" is not given.
 struct Range {
@@ -99,9 +101,14 @@ struct LegSetup : TransferLeg {
 };
 
 void validate(const ParetoOptions& opt) {
-  if (opt.laws.empty()) throw InputError(kWhere, "laws", "none", "dag and/or qlaw");
-  for (const std::string& l : opt.laws)
-    if (l != "dag" && l != "qlaw") throw InputError(kWhere, "law", l, "dag | qlaw");
+  if (opt.laws.empty()) throw InputError(kWhere, "--laws", "none", std::string("one or more of ") + kLawsValid);
+  for (std::size_t i = 0; i < opt.laws.size(); ++i) {
+    const std::string& l = opt.laws[i];
+    if (!is_leg_law(l)) throw InputError(kWhere, "--laws", l, kLawsValid);
+    if (std::find(opt.laws.begin(), opt.laws.begin() + static_cast<long>(i), l) !=
+        opt.laws.begin() + static_cast<long>(i))
+      throw InputError(kWhere, "--laws", l, "each law once");
+  }
   if (opt.population < 4 || opt.population % 2 != 0)
     throw InputError(kWhere, "--population", std::to_string(opt.population), "an even number >= 4");
   if (opt.eps_points < 0) throw InputError(kWhere, "--eps-points", std::to_string(opt.eps_points), "a number >= 0");
@@ -142,8 +149,9 @@ LegSetup set_up(const Scenario& sc, const ParetoOptions& opt) {
 
 std::vector<ParetoVariable> variables_of(const LegSetup& s, const std::string& law) {
   const std::array<double, 2> eb = eta_bounds(law);
-  std::vector<ParetoVariable> v = {
-      {"eta_min", eb[0], eb[1]}, {"w_e", kWeightLo, kWeightHi}, {"w_i", kWeightLo, kWeightHi}};
+  std::vector<ParetoVariable> v = {{"w_e", kWeightLo, kWeightHi}, {"w_i", kWeightLo, kWeightHi}};
+  // the coasting threshold, for the laws that have one (Kluever's always thrusts)
+  if (has_threshold(leg_law_settings(s.phase.law, law))) v.insert(v.begin(), {"eta_min", eb[0], eb[1]});
   if (s.thrust.variable()) v.push_back({"thrust_n", s.thrust.lo, s.thrust.hi});
   if (s.delay.variable()) v.push_back({"start_delay_days", s.delay.lo, s.delay.hi});
   return v;
@@ -195,7 +203,8 @@ std::vector<ParetoLeg> fly_batch(const LegSetup& s, const std::string& law, cons
     // the mass flow follows the thrust: mdot = F / (Isp g0) (fly_legs)
     designs[i] = {legs[i].eta_min, 1.0, legs[i].w_e, legs[i].w_i, legs[i].thrust_n, legs[i].start_delay_days * 86400.0};
   }
-  const std::vector<LegFlight> flights = fly_legs(s, law, law == "qlaw" && s.qlaw_moving, designs);
+  const LawSettings spec = leg_law_settings(s.phase.law, law);
+  const std::vector<LegFlight> flights = fly_legs(s, spec, holds_node(spec) && s.qlaw_moving, designs);
   for (std::size_t i = 0; i < k; ++i) {
     ParetoLeg& leg = legs[i];
     const LegFlight& f = flights[i];
@@ -364,14 +373,14 @@ class Lockstep {
 
 std::vector<ParetoVariable> pareto_variables(const ParetoOptions& opt, const std::string& law) {
   validate(opt);
-  if (law != "dag" && law != "qlaw") throw InputError(kWhere, "law", law, "dag | qlaw");
+  if (!is_leg_law(law)) throw InputError(kWhere, "law", law, kLawsValid);
   return variables_of(set_up(load_scenario(opt.file), opt), law);
 }
 
 std::vector<ParetoLeg> fly_pareto_legs(const ParetoOptions& opt, const std::string& law,
                                        const std::vector<std::vector<double>>& xs) {
   validate(opt);
-  if (law != "dag" && law != "qlaw") throw InputError(kWhere, "law", law, "dag | qlaw");
+  if (!is_leg_law(law)) throw InputError(kWhere, "law", law, kLawsValid);
   const LegSetup setup = set_up(load_scenario(opt.file), opt);
   const std::vector<ParetoVariable> vars = variables_of(setup, law);
   std::vector<double> flat;
@@ -428,7 +437,7 @@ ParetoResult run_pareto(const ParetoOptions& opt, const std::function<void(const
     lf.law = law;
     lf.eta_bounds = eta_bounds(law);
     lf.variables = variables_of(setup, law);
-    lf.node = law == "dag" ? "free" : setup.qlaw_moving ? "moving" : "fixed";
+    lf.node = !holds_node(leg_law_settings(setup.phase.law, law)) ? "free" : setup.qlaw_moving ? "moving" : "fixed";
     const std::vector<ParetoVariable>& vars = lf.variables;
     std::vector<ParetoLeg> flown;  // in NSGA-II's evaluation order (= its history)
     std::size_t generation = 0;

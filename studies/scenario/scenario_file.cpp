@@ -10,6 +10,8 @@
 #include "core/errors/input_error.hpp"
 #include "core/sgp4/tle.hpp"
 #include "core/time/time.hpp"
+#include "studies/legs/leg_laws.hpp"
+#include "studies/scenario/law_tables.hpp"
 #include "studies/scenario/toml_reader.hpp"
 #include "studies/output/safe_name.hpp"
 
@@ -91,7 +93,7 @@ const Keys kCommonPhaseKeys = {"name", "kind", "method", "coast_before_s"};
 const Keys kKinds = {"transfer", "chase", "capture", "deorbit", "decay"};
 
 Keys methods_of(const std::string& kind) {
-  if (kind == "transfer") return {"impulsive", "finite-burn", "dag", "qlaw"};
+  if (kind == "transfer") return {"impulsive", "finite-burn", "dag", "qlaw", "qlaw-keplerian", "kluever"};
   if (kind == "chase") return {"cw-vbar"};
   if (kind == "capture") return {"hold"};
   if (kind == "deorbit") return {"hohmann", "single-burn"};
@@ -110,8 +112,19 @@ LawSpec read_law(const Table& phase) {
   LawSpec l;
   Table t = phase.table("law", false);
   if (!t.present()) return l;
-  t.takes({"a_tol_km", "e_tol", "i_tol_deg", "w_a", "w_e", "w_i", "eta_min", "qlaw_k", "max_duration_s"}, "[phase.law]")
-      .check_keys();
+  // the shorthand, then each law's own table (the batch file's, studies/scenario/law_tables.hpp)
+  Keys keys = {"a_tol_km", "e_tol", "i_tol_deg", "w_a", "w_e", "w_i", "eta_min", "qlaw_k", "max_duration_s"};
+  const std::vector<KeySchema> schema = law_table_schema(LawTargets::leg);
+  for (const KeySchema& k : schema) keys.push_back(k.key);
+  t.takes(keys, "[phase.law]").check_keys();
+  for (const KeySchema& k : schema) {
+    const toml::node* n = t.get(k.key);
+    if (!n) continue;
+    if (!n->is_table())
+      t.fail(k.key,
+             "must be a table ([phase.law." + k.key + "] or " + k.key + " = { ... }), not " + toml_text::type_name(*n));
+    check_table_keys(t.sub(k.key), k.sub, "[phase.law." + k.key + "]");
+  }
   l.a_tol_km = t.number("a_tol_km", l.a_tol_km, positive, kPositive);
   l.e_tol = t.number("e_tol", l.e_tol, positive, kPositive);
   l.i_tol_deg = t.number("i_tol_deg", l.i_tol_deg, positive, kPositive);
@@ -125,6 +138,15 @@ LawSpec read_law(const Table& phase) {
   l.qlaw_k = t.number("qlaw_k", l.qlaw_k, positive, kPositive);
   l.max_duration_s =
       t.number("max_duration_s", l.max_duration_s, within(0.0, budget::kMaxLeg_s), in_budget(budget::kMaxLeg_s));
+  // Each law table given: read over the shorthand's expansion (the leg gives the targets).
+  auto tables = std::make_shared<LawTables>();
+  for (const KeySchema& k : schema) {
+    if (!t.has(k.key)) continue;
+    LawSettings spec = leg_law_settings(l, k.key);
+    read_law_table(t, spec, LawTargets::leg);
+    tables->laws.push_back(std::move(spec));
+  }
+  if (!tables->laws.empty()) l.tables = std::move(tables);
   return l;
 }
 
@@ -156,7 +178,8 @@ PhaseSpec read_phase(const toml::table& pt, int index, const std::string& file) 
     p.first_burn = t.choice("first_burn", p.first_burn, {"perigee", "apogee"});
     // The impulsive method's own variant is its plane_change; the others are their own names.
     const std::string own = p.method == "impulsive" ? p.plane_change : p.method;
-    const Keys options = {"optimal-split", "at-second-burn", "separate", "finite-burn", "dag", "qlaw"};
+    const Keys options = {"optimal-split", "at-second-burn", "separate",       "finite-burn",
+                          "dag",           "qlaw",           "qlaw-keplerian", "kluever"};
     const std::string valid =
         "each one of: " + join(options, " | ") + ", once, other than the phase's own ('" + own + "')";
     p.compare = t.strings("compare", valid);

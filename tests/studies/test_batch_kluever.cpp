@@ -52,7 +52,7 @@ TEST(BatchKluever, AdaptiveCaseIsBitForBitTheCppSystem) {
   // (tolerance 0), and REFERENCES case 10's 21.3 +- 0.5 kg.
   const BatchFile bf = parse_batch_file(file_of("\n[[case]]\nname = \"adaptive\"\nscheme = \"adaptive\"\n"), "k.toml");
   ASSERT_TRUE(bf.cases.at(0).spec) << bf.cases.at(0).error->what();
-  EXPECT_EQ(bf.cases[0].spec->law, BatchLaw::kluever);
+  EXPECT_TRUE(std::holds_alternative<KlueverSpec>(bf.cases[0].spec->law));
   const BatchRunResult r = run_batch(bf, 1);
   const BatchCaseOutput& o = r.cases.at(0);
 

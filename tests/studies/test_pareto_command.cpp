@@ -427,7 +427,9 @@ TEST(ParetoCommand, BadInputIsAnInputError) {
   const std::string bad = own("bad");
   ParetoOptions o = small(bad);
   o.laws = {"bang-bang"};
-  EXPECT_EQ(field_of([&] { run_pareto(o); }), "law");
+  EXPECT_EQ(field_of([&] { run_pareto(o); }), "--laws");
+  o.laws = {"dag", "dag"};
+  EXPECT_EQ(field_of([&] { run_pareto(o); }), "--laws");
   o = small(bad);
   o.population = 5;
   EXPECT_EQ(field_of([&] { run_pareto(o); }), "--population");
@@ -474,4 +476,45 @@ TEST(ParetoCommand, BadInputIsAnInputError) {
   o = j2_legs();
   EXPECT_EQ(field_of([&] { fly_pareto_legs(o, "qlaw", {{0.0, 1.0}}); }), "x");           // 3 variables
   EXPECT_EQ(field_of([&] { fly_pareto_legs(o, "qlaw", {{0.0, 5.0, 1.0}}); }), "x.w_e");  // outside its box
+}
+
+// Kluever's blended law in the fronts (--laws kluever; studies/legs/law_spec.hpp), on the small run
+// (population 8, 2 generations, two-body). Its decision variables are w_e and w_i (the law has no
+// coasting threshold). Physics checks on every front point: the impulsive bound as above, and,
+// since the law always thrusts (core/guidance/kluever.hpp: coast_switch = 1) at a constant mass
+// flow mdot = F / (Isp g0), the propellant is mdot times the leg's duration (dm/dt = -mdot
+// integrated; 1e-9 relative: DOP853 is exact for a linear mass, round-off over ~1e3 steps), so
+// the front is one point.
+TEST(ParetoCommand, KlueverFrontOnASmallPopulation) {
+  ParetoOptions o = small(own("kluever"));
+  o.laws = {"kluever"};
+  o.eps_points = 0;
+  const ParetoResult r = run_pareto(o);
+  ASSERT_EQ(r.laws.size(), 1u);
+  const LawFront& lf = r.laws[0];
+  EXPECT_EQ(lf.law, "kluever");
+  EXPECT_EQ(lf.node, "free");
+  ASSERT_EQ(lf.variables.size(), 2u);
+  EXPECT_EQ(lf.variables[0].name, "w_e");
+  EXPECT_EQ(lf.variables[1].name, "w_i");
+  EXPECT_EQ(lf.evaluations, 8u * 3u);
+  ASSERT_FALSE(lf.front.empty());
+  const double di = (98.3 - 95.0) * rad_per_deg;
+  const double dv_imp = hohmann_plane_change_optimal(ggm05s.mu_km3_s2, 6928.14, 7046.14, di).total_km_s() * 1e3;
+  const double mdot = 0.1 / (220.0 * g0_m_s2);
+  for (const ParetoLeg& l : lf.front) {
+    EXPECT_TRUE(l.converged()) << l.outcome;
+    EXPECT_GE(l.dv_m_s, dv_imp);
+    EXPECT_EQ(l.eta_min, 0.0);
+    const double expected_kg = mdot * l.leg_days * 86400.0;
+    EXPECT_NEAR(l.propellant_kg, expected_kg, 1e-9 * expected_kg);
+    std::printf("kluever: w_e %.3f w_i %.3f: %.4f d, %.5f kg (mdot t %.5f kg), %.2f m/s (impulsive %.2f)\n", l.w_e,
+                l.w_i, l.leg_days, l.propellant_kg, expected_kg, l.dv_m_s, dv_imp);
+  }
+  std::printf("kluever front: %zu points of %zu converged legs, HV %.4f d kg\n", lf.front.size(), lf.converged,
+              lf.hypervolume);
+  // At one thrust level both objectives are the same increasing function of the leg's duration
+  // (propellant = mdot t, above): the legs are ordered alike by both, so the front is the one
+  // fastest leg (a thrust range, --thrust-n, makes it a trade again).
+  EXPECT_EQ(lf.front.size(), 1u);
 }

@@ -95,6 +95,11 @@ TEST(TransferLeg, TwoBodyQlawEqualsTheScalarLeg) { expect_same_as_scalar("two-bo
 TEST(TransferLeg, J2DagEqualsTheScalarLeg) { expect_same_as_scalar("j2", "dag", false); }
 // The moving node: the re-flight rounds over the population against fly_transfer_leg's own loop.
 TEST(TransferLeg, J2QlawMovingNodeEqualsTheScalarLeg) { expect_same_as_scalar("j2", "qlaw", true); }
+// Kluever's law (per-lane weights, core/guidance/kluever.hpp) and the classical-element Q-law (a
+// pack per case: no per-lane values), through the same leg path.
+TEST(TransferLeg, TwoBodyKlueverEqualsTheScalarLeg) { expect_same_as_scalar("two-body", "kluever", false); }
+TEST(TransferLeg, J2KlueverEqualsTheScalarLeg) { expect_same_as_scalar("j2", "kluever", false); }
+TEST(TransferLeg, J2ClassicalQlawMovingNodeEqualsTheScalarLeg) { expect_same_as_scalar("j2", "qlaw-keplerian", true); }
 
 TEST(TransferLeg, BadInputIsAnInputError) {
   const Scenario sc = load_scenario(kScenario);
