@@ -9,6 +9,8 @@
 #include "core/errors/input_error.hpp"
 #include "core/version/version.hpp"
 #include "studies/batch/batch_command.hpp"
+#include "studies/chase/chase_command.hpp"
+#include "studies/deorbit/deorbit_command.hpp"
 #include "studies/cli/cli_support.hpp"
 #include "studies/fidelity/fidelity_command.hpp"
 #include "studies/gto_geo/gto_geo_front.hpp"
@@ -215,6 +217,52 @@ int main(int argc, char** argv) {
   oc->add_flag("--quiet", ocp.quiet, "No progress lines");
   oc->add_flag("--overwrite", ocp.overwrite, kOverwriteHelp);
 
+  // The chase and de-orbit trades (issue 15): studies/chase/, studies/deorbit/.
+  lotus::studies::ChaseCommandOptions chs;
+  std::string chs_forces;
+  auto* ch = app.add_subcommand("chase",
+                                "The chase's propellant/time front: hop sequences (approach, hold points, durations) "
+                                "by Ipopt with passive abort safety and an approach corridor, flown and checked on the "
+                                "nonlinear propagation; writes chase_plans.csv, chase_front.csv, chase_summary.json");
+  ch->add_option("file", chs.file, "Scenario file with a chase phase, e.g. studies/scenarios/debris_chase.toml")
+      ->required();
+  ch->add_option("--forces", chs_forces, "Force preset instead of the scenario's");
+  ch->add_option("--keep-out-m", chs.keep_out_m, "Keep-out sphere radius [m]")->capture_default_str();
+  ch->add_option("--corridor-deg", chs.corridor_deg, "Approach-corridor half-angle [deg]")->capture_default_str();
+  ch->add_option("--abort-horizon-h", chs.abort_horizon_h, "How long a failed burn's drift must stay outside [h]")
+      ->capture_default_str();
+  ch->add_option("--time-caps-h", chs.time_caps_h, "Time bounds of the front [h], comma-separated (and no bound)")
+      ->delimiter(',');
+  ch->add_option("--max-outside", chs.max_outside, "Most hops ending outside the sphere")->capture_default_str();
+  ch->add_option("--max-inside", chs.max_inside, "Most hops ending inside the sphere")->capture_default_str();
+  ch->add_option("--out", chs.out_dir, "Results folder")->capture_default_str();
+  ch->add_flag("--json", chs.json, "Print the JSON summary on stdout (progress goes to stderr)");
+  ch->add_flag("--quiet", chs.quiet, "No progress lines");
+  ch->add_flag("--overwrite", chs.overwrite, kOverwriteHelp);
+  ch->add_flag("--no-plots", no_plots, "Skip the figure (studies/chase/plot_chase.py)");
+
+  lotus::studies::DeorbitCommandOptions deo;
+  std::string deo_forces, deo_laws;
+  auto* de = app.add_subcommand("deorbit",
+                                "The de-orbit trade: one burn to a perigee, Hohmann to a circle, each law to a circle, "
+                                "then decay with the scenario's forces, over the capture sweep's debris; propellant "
+                                "against time to re-entry with the 5- or 25-year rule");
+  de->add_option("file", deo.file, "Scenario file, e.g. studies/scenarios/debris_chase.toml")->required();
+  de->add_option("--forces", deo_forces, "Force preset instead of the scenario's");
+  de->add_option("--perigees-km", deo.perigees_km, "Single-burn perigee altitudes [km], comma-separated")
+      ->delimiter(',');
+  de->add_option("--circles-km", deo.circles_km, "Hohmann and law circle altitudes [km], comma-separated")
+      ->delimiter(',');
+  de->add_option("--laws", deo_laws, "Guidance laws: dag,qlaw (default), or none");
+  de->add_option("--rule", deo.rule_years, "Disposal rule: re-entry within 5 or 25 years")->capture_default_str();
+  de->add_option("--decay-days", deo.decay_days, "Longest decay flown [d]")->capture_default_str();
+  de->add_option("--threads", deo.threads, "Threads (0 = all cores)")->capture_default_str();
+  de->add_option("--out", deo.out_dir, "Results folder")->capture_default_str();
+  de->add_flag("--json", deo.json, "Print the JSON summary on stdout (progress goes to stderr)");
+  de->add_flag("--quiet", deo.quiet, "No progress lines");
+  de->add_flag("--overwrite", deo.overwrite, kOverwriteHelp);
+  de->add_flag("--no-plots", no_plots, "Skip the figure (studies/deorbit/plot_deorbit.py)");
+
   lotus::studies::BatchCommandOptions bat;
   auto* ba = app.add_subcommand("batch",
                                 "Fly a list of cases (TOML case file: studies/batch/batch_file.hpp) through the "
@@ -288,6 +336,30 @@ int main(int argc, char** argv) {
       bat.program = argv[0];
       if (!bat_shard.empty()) bat.shard = lotus::studies::parse_shard(bat_shard, "lotus batch");
       return lotus::studies::batch_command(bat, std::cout, std::cerr);
+    }
+    if (ch->parsed()) {
+      if (!chs_forces.empty()) chs.forces = chs_forces;
+      const int code = lotus::studies::chase_command(chs, std::cout, std::cerr);
+      if (!no_plots)
+        lotus::studies::plot_step("lotus chase", "chase/plot_chase.py", chs.out_dir, chs.json ? std::cerr : std::cout);
+      return code;
+    }
+    if (de->parsed()) {
+      if (!deo_forces.empty()) deo.forces = deo_forces;
+      if (!deo_laws.empty()) {
+        deo.laws.clear();
+        if (deo_laws != "none")
+          for (std::size_t pos = 0; pos <= deo_laws.size();) {
+            const std::size_t end = std::min(deo_laws.find(',', pos), deo_laws.size());
+            deo.laws.push_back(deo_laws.substr(pos, end - pos));
+            pos = end + 1;
+          }
+      }
+      const int code = lotus::studies::deorbit_command(deo, std::cout, std::cerr);
+      if (!no_plots)
+        lotus::studies::plot_step("lotus deorbit", "deorbit/plot_deorbit.py", deo.out_dir,
+                                  deo.json ? std::cerr : std::cout);
+      return code;
     }
     if (o->parsed()) return lotus::studies::run_optimize(optz, std::cout);
     if (oc->parsed()) {
