@@ -7,12 +7,14 @@
 #include <algorithm>
 #include <cmath>
 #include <cstring>
+#include <limits>
 
 #include "core/constants/constants.hpp"
 #include "core/time/time.hpp"
 #include "studies/forces/presets.hpp"
 #include "studies/scenario/law_tables.hpp"
 #include "studies/scenario/toml_reader.hpp"
+#include "studies/start/start_reader.hpp"
 
 namespace lotus::studies {
 
@@ -37,7 +39,7 @@ std::vector<Schema> leaves(const Keys& keys) {
   return v;
 }
 
-const Keys kStateForms = {"cartesian_km_km_s", "keplerian", "mee"};
+const Keys kStateForms = {"cartesian_km_km_s", "keplerian", "mee", "start"};
 
 /// The keys of a case (with_name) or of [defaults].
 std::vector<Schema> case_schema(bool with_name) {
@@ -46,6 +48,7 @@ std::vector<Schema> case_schema(bool with_name) {
       leaf("cartesian_km_km_s"),
       table("keplerian", leaves({"a_km", "e", "i_deg", "raan_deg", "argp_deg", "ta_deg"})),
       table("mee", leaves({"p_km", "f", "g", "h", "k", "L_deg"})),
+      table("start", leaves(start_keys())),  // the one start reader's (studies/start/start_reader.hpp)
       table("spacecraft", leaves({"mass_kg", "dry_mass_kg", "cd", "drag_area_m2", "cr", "srp_area_m2"})),
       table("thruster", leaves({"thrust_n", "isp_s", "mdot_kg_s"})),
       table("forces", leaves({"preset", "hpop_degree", "mu_km3_s2", "re_km"})),
@@ -163,13 +166,46 @@ void read_state(const Table& top, BatchCaseSpec& c) {
     throw InputError(
         top.file(), top.field("keplerian"), "missing",
         "required: an initial state, one of cartesian_km_km_s = [x, y, z, vx, vy, vz], keplerian = {a_km, e, "
-        "i_deg, raan_deg, argp_deg, ta_deg} or mee = {p_km, f, g, h, k, L_deg}" +
+        "i_deg, raan_deg, argp_deg, ta_deg}, mee = {p_km, f, g, h, k, L_deg} or start = {elements, r_km + v_km_s "
+        "or tle_line1 + tle_line2}" +
             top.note());
   if (given.size() > 1) top.fail(given[1], "give one initial state, not both " + given[0] + " and " + given[1]);
   const std::string form = given[0];
   const double mu = c.mu_km3_s2(), re = c.forces.gravity.model.re_km;
   const std::string re_text = number_text(re);
-  if (form == "keplerian") {
+  if (form == "start") {
+    // The one start reader (elements, Cartesian or TLE), the same keys and checks as a scenario's
+    // orbit; a TLE or a TEME state is turned into GCRF at the case's epoch.
+    const Table k = top.sub("start");
+    const bool earth = mu >= 3.9e5 && mu <= 4.0e5;
+    const OrbitSpec o = read_start(k, StartBody{.re_km = re,
+                                                .re_words = "the body's radius re_km",
+                                                .max_a_km = std::numeric_limits<double>::infinity(),
+                                                .mu_km3_s2 = mu,
+                                                .max_a_words = ""});
+    if (!earth && (o.is_tle() || (o.is_cartesian() && o.frame == "teme")))
+      k.fail(o.is_tle() ? "tle_line1" : "frame",
+             "a TLE or a TEME state is an Earth orbit: the case's forces must be an Earth preset (mu_km3_s2 = " +
+                 number_text(mu) + ")");
+    if ((o.is_tle() || (o.is_cartesian() && o.frame == "teme")) && !top.has("epoch_utc"))
+      k.fail(o.is_tle() ? "tle_line1" : "frame",
+             "a TLE or a TEME state needs the case's epoch_utc (the instant it is propagated or rotated to)");
+    c.state = start_state(o, top.file(), top.field("start"), c.epoch_tt_s, mu);
+    if (o.is_elements()) {
+      c.elements = {o.a_km,
+                    o.e,
+                    o.i_deg * rad_per_deg,
+                    o.raan_deg * rad_per_deg,
+                    o.argp_deg * rad_per_deg,
+                    o.ta_deg * rad_per_deg};
+    } else {
+      c.elements = cartesian_to_keplerian(c.state, mu);
+      if (!(norm(c.state.r_km) > re) || !(c.elements.e < 1.0) || !(c.elements.a_km * (1.0 - c.elements.e) > 0.0))
+        k.fail(o.is_tle() ? "tle_line1" : "r_km", "the state at the epoch must be an ellipse above re_km = " + re_text +
+                                                      " km (a = " + number_text(c.elements.a_km) +
+                                                      " km, e = " + number_text(c.elements.e) + ")");
+    }
+  } else if (form == "keplerian") {
     const Table k = top.sub("keplerian");
     Keplerian<double> el;
     el.a_km = k.number("a_km", required, positive, kPositive);
@@ -274,7 +310,10 @@ void read_scheme(const Table& top, BatchCaseSpec& c) {
   st.atol = top.number("atol", 1e-10, positive, kPositive);
   st.max_steps = top.integer("max_steps", 2'000'000, 1, 1'000'000'000);
   if (c.scheme == BatchScheme::held && !(c.elements.i < pi)) {
-    const std::string form = top.has("keplerian") ? "keplerian" : top.has("mee") ? "mee" : "cartesian_km_km_s";
+    const std::string form = top.has("keplerian") ? "keplerian"
+                             : top.has("mee")     ? "mee"
+                             : top.has("start")   ? "start"
+                                                  : "cartesian_km_km_s";
     top.fail(form,
              "i = 180 deg is the singularity of the held scheme's equinoctial elements: use scheme = \"adaptive\"");
   }

@@ -41,6 +41,7 @@ int main(int argc, char** argv) {
 
   lotus::studies::PropagateOptions prop;
   std::vector<double> state, elements;
+  std::string start_file;
   auto* p = app.add_subcommand("propagate", "Propagate one trajectory and print the final state, steps and time taken");
   p->add_option("--state", state,
                 "Cartesian start x,y,z [km], vx,vy,vz [km/s] (default: the one-day LEO validation case)")
@@ -50,6 +51,11 @@ int main(int argc, char** argv) {
       ->expected(6)
       ->delimiter(',')
       ->excludes("--state");
+  p->add_option("--start", start_file,
+                "A TOML file whose [start] table gives the start: elements, r_km + v_km_s (frame gcrf | teme) or "
+                "tle_line1 + tle_line2 (SGP4 to --epoch); docs/file_formats.md (instead of --state, --elements)")
+      ->excludes("--state")
+      ->excludes("--elements");
   p->add_option("--mass-kg", prop.mass_kg, "Spacecraft mass [kg]")->capture_default_str();
   p->add_option("--duration-s", prop.duration_s, "Propagation span [s] (negative: backwards)")->capture_default_str();
   p->add_option("--forces", prop.forces,
@@ -327,6 +333,7 @@ int main(int argc, char** argv) {
         std::copy(elements.begin(), elements.end(), el.begin());
         prop.elements = el;
       }
+      if (!start_file.empty()) prop.start_file = start_file;
       lotus::studies::run_propagate(prop, std::cout);
     }
     if (f->parsed()) lotus::studies::run_fidelity(fid, std::cout);

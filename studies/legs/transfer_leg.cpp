@@ -197,12 +197,12 @@ TransferLeg make_transfer_leg(const Scenario& sc, std::size_t phase_index, const
   if (s.phase.coast_before_s > 0.0) b = coast_to(s.fc, s.forces, b, s.phase.coast_before_s);
   s.start = {b.t_s, b.s, b.mass_kg};
   const Keplerian<double> k0 = cartesian_to_keplerian(st, s.mu);
-  const bool chaser_tle = o.tle_line1 && o.tle_line2;
+  const bool chaser_tle = !o.is_elements();  // a TLE or a Cartesian start: its osculating values
   s.chaser_a_km = chaser_tle ? k0.a_km : o.a_km;
   s.chaser_i_rad = chaser_tle ? k0.i : o.i_deg * rad_per_deg;
   const OrbitSpec& t = sc.target.orbit;
   const CartesianState<double> t0 = initial_state(sc, t, "target.orbit", s.epoch_tt_s, s.mu);
-  if (t.tle_line1 && t.tle_line2) {
+  if (!t.is_elements()) {
     const Keplerian<double> kt = cartesian_to_keplerian(t0, s.mu);
     s.target = {kt.a_km, kt.e, kt.i, kt.raan, 0.0, 0.0};
   } else {

@@ -8,26 +8,14 @@
 #include "core/constants/constants.hpp"
 #include "core/elements/mean_elements.hpp"
 #include "core/errors/input_error.hpp"
-#include "core/sgp4/tle.hpp"
-#include "core/sgp4/tle_gcrf.hpp"
 #include "studies/forces/presets.hpp"
+#include "studies/start/start_reader.hpp"
 
 namespace lotus::studies {
 
 CartesianState<double> initial_state(const Scenario& sc, const OrbitSpec& o, const std::string& field,
                                      double epoch_tt_s, double mu_km3_s2) {
-  if (o.tle_line1 && o.tle_line2) {
-    const sgp4::Tle tle = sgp4::parse_tle(*o.tle_line1, *o.tle_line2, sc.file + ": " + field);
-    const sgp4::Sgp4 prop(tle);
-    const sgp4::GcrfState g = sgp4::state_gcrf(prop, epoch_tt_s, eop_table());
-    if (!g.ok())
-      throw InputError(sc.file, field + ".tle_line1", *o.tle_line1,
-                       fmt::format("an element set SGP4 can propagate to the epoch ({})", sgp4::describe(g.status)));
-    return g.state;
-  }
-  return keplerian_to_cartesian(Keplerian<double>{o.a_km, o.e, o.i_deg * rad_per_deg, o.raan_deg * rad_per_deg,
-                                                  o.argp_deg * rad_per_deg, o.ta_deg * rad_per_deg},
-                                mu_km3_s2);
+  return start_state(o, sc.file, field, epoch_tt_s, mu_km3_s2);  // studies/start/start_reader.hpp
 }
 
 double orbit_mean_a_km(const FlightContext& fc, const ForceModel& fm, const Body& b, double mu_km3_s2) {
@@ -47,7 +35,7 @@ double orbit_mean_a_km(const FlightContext& fc, const ForceModel& fm, const Body
 
 CartesianState<double> mean_start(const OrbitSpec& o, const CartesianState<double>& s0, const FlightContext& fc,
                                   const ForceModel& fm, double mu_km3_s2, bool mean_planning) {
-  if (!mean_planning || (o.tle_line1 && o.tle_line2)) return s0;
+  if (!mean_planning || !o.is_elements()) return s0;
   Keplerian<double> k{
       o.a_km, o.e, o.i_deg * rad_per_deg, o.raan_deg * rad_per_deg, o.argp_deg * rad_per_deg, o.ta_deg * rad_per_deg};
   CartesianState<double> s = s0;

@@ -4,8 +4,10 @@
 // the orbits' states at the epoch, the orbit-averaged ("mean") semi-major axis, the mean start
 // of scenario elements, and the moving node of the target's plane under J2.
 //
-//   initial_state      TLE: SGP4 to the epoch, TEME -> GCRF (core/sgp4/tle_gcrf.hpp, the
-//                      project's EOP table); elements: osculating Keplerian at mu.
+//   initial_state      the one start reader's conversion (studies/start/start_reader.hpp
+//                      start_state): TLE: SGP4 to the epoch, TEME -> GCRF (core/sgp4/tle_gcrf.hpp,
+//                      the project's EOP table); Cartesian: as given (TEME -> GCRF); elements:
+//                      osculating Keplerian at mu.
 //   orbit_mean_a_km    the orbit average of the osculating a over the next revolution of free flight
 //                      (256 samples evenly spaced in time): the mean a to first order in J2 (the
 //                      short-period terms average to zero over a revolution: Brouwer 1959, Kozai
@@ -13,7 +15,7 @@
 //   mean_start         with semi_major_axis = "mean" the osculating a at the epoch is chosen so that
 //                      the orbit's mean a is the scenario's a_km: three fixed-point corrections
 //                      a <- a + (a_km - mean_a(a)) (the map is the identity plus a short-period offset
-//                      of a few km); a TLE is taken as it is.
+//                      of a few km); a TLE or a Cartesian state is taken as it is.
 //   has_j2             the force model has the J2 zonal term (zonal n_max >= 2, or a full field).
 //   moving_node_target the transfer target aimed at the target's moving node: under J2 its RAAN is
 //                      the target's osculating RAAN at the leg's start and the rate is the secular

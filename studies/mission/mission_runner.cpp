@@ -45,6 +45,9 @@ struct Mission {
   std::optional<Ephemeris> target;
   bool joined = false;
   double target_a_km = 0.0;  ///< the transfer's target semi-major axis
+  /// The target orbit's a, e, i, RAAN as the guided legs aim at them: the scenario's elements, or
+  /// the osculating ones at the epoch of a TLE or Cartesian target.
+  Keplerian<double> target_el{};
   MissionResult res;
   int phase_index = 0;
   int skipped_below_mib = 0;   ///< in the current phase
@@ -697,7 +700,12 @@ struct Mission {
     const CartesianState<double> ts =
         mean_start(sc.target.orbit, initial_state(sc.target.orbit, "target.orbit"), fm_target);
     target.emplace(fc, fm_target, Body{0.0, ts, sc.target.mass_kg});
-    target_a_km = sc.target.orbit.tle_line1 ? cartesian_to_keplerian(ts, mu).a_km : sc.target.orbit.a_km;
+    const OrbitSpec& to = sc.target.orbit;
+    const Keplerian<double> kt = cartesian_to_keplerian(ts, mu);
+    target_el = to.is_elements()
+                    ? Keplerian<double>{to.a_km, to.e, to.i_deg * rad_per_deg, to.raan_deg * rad_per_deg, 0.0, 0.0}
+                    : Keplerian<double>{kt.a_km, kt.e, kt.i, kt.raan, 0.0, 0.0};
+    target_a_km = target_el.a_km;
   }
 
   /// With mean planning, the osculating a at the epoch is chosen so that the orbit's mean a is
@@ -765,9 +773,7 @@ struct Mission {
           // 1.97 d, plane 0.011 deg off at the limit), so the DAG keeps its a, e, i targets here
           // and its plane error is reported.
           // (studies/mission/leg_setup.hpp moving_node_target; lotus pareto aims its Q-law the same way.)
-          const NodeTarget nt = moving_node_target({target_a_km, sc.target.orbit.e, sc.target.orbit.i_deg * rad_per_deg,
-                                                    sc.target.orbit.raan_deg * rad_per_deg, 0.0, 0.0},
-                                                   target->at(start.t_s), fm_chaser);
+          const NodeTarget nt = moving_node_target(target_el, target->at(start.t_s), fm_chaser);
           LegOutput leg =
               fly_transfer_leg(m, ph, fm_chaser, fc.epoch_tt_s, sc.thruster, {start.t_s, start.s, start.mass_kg},
                                nt.target, primary.burns, sc.output.sample_s, 30.0,
@@ -885,12 +891,13 @@ struct Mission {
           if (ph.method == "impulsive") {
             impulsive_transfer(b, pr, ph.plane_change, ph.first_burn, true, ph.plane_change == "separate");
           } else {
-            const Keplerian<double> tgt{target_a_km,
-                                        sc.target.orbit.e,
-                                        sc.target.orbit.i_deg * rad_per_deg,
-                                        sc.target.orbit.raan_deg * rad_per_deg,
-                                        0.0,
-                                        0.0};
+            // With [target.orbit] raan = "free" the Q-law, which always steers towards a plane (its h, k
+            // hold the node), aims at the plane whose node starts at the chaser's and moves at the
+            // target orbit's J2 rate (leg_setup.hpp moving_node_target), rather than holding the
+            // epoch's node against the J2 drift; the DAG leaves the node free in any case.
+            const bool free_node = sc.target.orbit.raan == "free" && ph.method == "qlaw";
+            const NodeTarget nt = moving_node_target(target_el, target->at(b.t_s), fm_chaser);
+            const Keplerian<double> tgt = free_node ? nt.target : target_el;
             // A finite-burn transfer replaces the impulses of the impulsive plan (planned, not flown).
             PhaseResult plan;
             if (ph.method == "finite-burn") {
@@ -899,7 +906,8 @@ struct Mission {
             }
             LegOutput leg = fly_transfer_leg(ph.method, ph, fm_chaser, fc.epoch_tt_s, sc.thruster,
                                              {b.t_s, b.s, b.mass_kg}, tgt, plan.burns, sc.output.sample_s, 30.0,
-                                             std::numeric_limits<double>::quiet_NaN(), leg_tolerances(sc.propagator));
+                                             free_node ? nt.raan_rate_rad_s : std::numeric_limits<double>::quiet_NaN(),
+                                             leg_tolerances(sc.propagator));
             for (HistoryRow& row : leg.history) {
               row.phase = phase_index;
               if (target) {

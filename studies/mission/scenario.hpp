@@ -2,6 +2,7 @@
 // A mission scenario: what `lotus run FILE` reads (studies/scenario/scenario_file.hpp parses and
 // validates the TOML; studies/scenarios/debris_chase.toml is the reference file). Plain values in
 // the units their names carry; angles in degrees where the name says `_deg`.
+#include <array>
 #include <memory>
 #include <optional>
 #include <string>
@@ -11,11 +12,20 @@ namespace lotus::studies {
 
 struct LawTables;  // studies/legs/law_spec.hpp
 
-/// An orbit given by classical elements (a, e, i, RAAN, argp, true anomaly at the epoch) or by a
-/// two-line element set (SGP4, TEME -> GCRF at the scenario epoch).
+/// An orbit given by classical elements (a, e, i, RAAN, argp, true anomaly at the epoch), by a
+/// Cartesian state (GCRF or TEME) or by a two-line element set (SGP4, TEME -> GCRF at the scenario
+/// epoch): exactly one (studies/start/start_reader.hpp reads and converts all three).
 struct OrbitSpec {
   double a_km = 0.0, e = 0.0, i_deg = 0.0, raan_deg = 0.0, argp_deg = 0.0, ta_deg = 0.0;
-  std::optional<std::string> tle_line1, tle_line2;  ///< both set: the TLE is used instead
+  std::optional<std::string> tle_line1, tle_line2;    ///< both set: the TLE is used instead
+  std::optional<std::array<double, 3>> r_km, v_km_s;  ///< both set: the Cartesian state is used instead
+  std::string frame = "gcrf";                         ///< of r_km, v_km_s: gcrf | teme
+  /// [target.orbit] raan = "free": the target plane's node is the chaser's at the epoch (raan_deg
+  /// set so by the scenario reader), "moving" (default): raan_deg as given, moving with the forces.
+  std::string raan = "moving";
+  bool is_tle() const { return tle_line1.has_value() && tle_line2.has_value(); }
+  bool is_cartesian() const { return r_km.has_value() && v_km_s.has_value(); }
+  bool is_elements() const { return !is_tle() && !is_cartesian(); }
 };
 
 struct ChaserSpec {
@@ -34,9 +44,13 @@ struct ThrusterSpec {
   double duty_on_s = 0.0, duty_off_s = 0.0;  ///< 0, 0: thrust whenever commanded
 };
 
+/// The target: a body (mass, drag and SRP surfaces: what a chase and a capture need) or, when
+/// [target] gives only its orbit (has_body false), an orbit the transfer aims at, flown as a
+/// massless point (no surface forces).
 struct TargetSpec {
   std::string name = "target";
-  double mass_kg = 0.0;
+  bool has_body = true;
+  double mass_kg = 0.0;  ///< 1 (a placeholder: no surface forces act) without a body
   double cd = 2.2, drag_area_m2 = 0.0;
   double cr = 1.3, srp_area_m2 = 0.0;
   OrbitSpec orbit;

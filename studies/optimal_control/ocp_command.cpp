@@ -23,6 +23,7 @@
 #include "studies/mission/flight.hpp"
 #include "studies/mission/leg_setup.hpp"
 #include "studies/scenario/scenario_file.hpp"
+#include "studies/start/start_reader.hpp"
 #include "studies/output/manifest.hpp"
 #include "studies/output/output_folder.hpp"
 
@@ -105,8 +106,10 @@ int ocp_command(const OcpCommandOptions& opt, std::ostream& out, std::ostream& l
                      "transfer (lotus ocp solves the scenario's first phase, its transfer leg)");
   const OrbitSpec& o = sc.chaser.orbit;
   const OrbitSpec& t = sc.target.orbit;
-  if ((o.tle_line1 && o.tle_line2) || (t.tle_line1 && t.tle_line2))
-    throw InputError(sc.file, "chaser.orbit / target.orbit", "a TLE", "orbital elements (lotus ocp takes no TLE)");
+  if (!o.is_elements() || !t.is_elements())
+    throw InputError(sc.file, !o.is_elements() ? "chaser.orbit" : "target.orbit",
+                     !o.is_elements() ? start_form(o) : start_form(t),
+                     "orbital elements (a_km, e, i_deg, ...): lotus ocp takes no TLE or Cartesian start");
   const PhaseSpec& ph = sc.phases.front();
   const double epoch_tt_s = iso8601_to_tt_s(sc.epoch_utc);
   const ForceModel forces =

@@ -4,6 +4,7 @@
 
 #include <chrono>
 #include <cmath>
+#include <limits>
 #include <nlohmann/json.hpp>
 #include <ostream>
 
@@ -13,6 +14,8 @@
 #include "core/propagation/propagate.hpp"
 #include "core/time/time.hpp"
 #include "studies/forces/presets.hpp"
+#include "studies/scenario/toml_reader.hpp"
+#include "studies/start/start_reader.hpp"
 
 namespace lotus::studies {
 
@@ -81,7 +84,25 @@ void run_propagate(const PropagateOptions& opt, std::ostream& out) {
   s.validate(kWhere);
 
   std::array<double, 7> y0{};
-  if (opt.elements) {
+  if (opt.start_file) {
+    // The one start reader (the keys of a scenario's orbit table), in a file of its own:
+    //   [start]
+    //   tle_line1 = "..."   (or a_km, e, i_deg, ... or r_km, v_km_s, frame)
+    const std::string& file = *opt.start_file;
+    const toml::table doc = toml_reader::parse_document(toml_reader::read_text_file(file), file);
+    toml_reader::Table top(file, &doc, "");
+    top.takes({"start"}, "the top level of a --start file").check_keys();
+    toml_reader::Table t = top.table("start", true);
+    t.takes(start_keys(), "[start]").check_keys();
+    const double mu = fm.gravity.model.mu_km3_s2;
+    const OrbitSpec o = read_start(t, StartBody{.re_km = fm.gravity.model.re_km,
+                                                .re_words = "the Earth's radius of the gravity model",
+                                                .max_a_km = std::numeric_limits<double>::infinity(),
+                                                .mu_km3_s2 = mu,
+                                                .max_a_words = ""});
+    const CartesianState<double> c = start_state(o, file, "start", epoch_tt_s, mu);
+    y0 = {c.r_km.x, c.r_km.y, c.r_km.z, c.v_km_s.x, c.v_km_s.y, c.v_km_s.z, opt.mass_kg};
+  } else if (opt.elements) {
     const auto& el = *opt.elements;
     Keplerian<double> k{
         el[0], el[1], el[2] * rad_per_deg, el[3] * rad_per_deg, el[4] * rad_per_deg, el[5] * rad_per_deg};

@@ -16,6 +16,9 @@ struct PropagateOptions {
   std::array<double, 6> state{-2436.45, -2436.45, 6891.037, 5.088611, -5.088611, 0.0};
   /// Classical elements (a_km, e, i_deg, raan_deg, argp_deg, ta_deg); replaces `state` when set.
   std::optional<std::array<double, 6>> elements;
+  /// A TOML file with a [start] table (studies/start/start_reader.hpp: elements, Cartesian or TLE);
+  /// replaces `state` and `elements` when set.
+  std::optional<std::string> start_file;
   double mass_kg = 12.0;
   double duration_s = 86400.0;
   std::string forces = "j2";                       ///< two-body | j2 | zonal (J2..J6)

@@ -8,11 +8,11 @@
 
 #include "core/constants/constants.hpp"
 #include "core/errors/input_error.hpp"
-#include "core/sgp4/tle.hpp"
 #include "core/time/time.hpp"
 #include "studies/legs/leg_laws.hpp"
 #include "studies/scenario/law_tables.hpp"
 #include "studies/scenario/toml_reader.hpp"
+#include "studies/start/start_reader.hpp"
 #include "studies/output/safe_name.hpp"
 
 namespace lotus::studies {
@@ -24,12 +24,6 @@ using toml_text::contains;
 using toml_text::join;
 using toml_text::number_text;
 
-double wrap_360(double deg) {
-  double w = std::fmod(deg, 360.0);
-  if (w < 0.0) w += 360.0;
-  return w >= 360.0 ? 0.0 : w;  // -1e-17 + 360 rounds to 360
-}
-
 /// A duration check lo < v <= hi (lo = -1: v >= 0), and its message (the budgets of scenario_file.hpp).
 auto within(double lo, double hi) {
   return [lo, hi](double v) { return (lo < 0.0 ? v >= 0.0 : v > lo) && v <= hi; };
@@ -39,42 +33,22 @@ std::string in_budget(double hi) {
   return "must be a number > 0 and <= " + number_text(hi) + " s (lotus run's budget)";
 }
 
-OrbitSpec read_orbit(const Table& parent, std::string_view key) {
-  const Keys elements = {"a_km", "e", "i_deg", "raan_deg", "argp_deg", "ta_deg"};
+// The orbit tables take the keys of the one start reader (studies/start/start_reader.hpp: elements,
+// Cartesian or TLE); [target.orbit] also takes raan = "moving" | "free".
+OrbitSpec read_orbit(const Table& parent, std::string_view key, bool is_target) {
   Table t = parent.table(key, true);
-  t.takes({"a_km", "e", "i_deg", "raan_deg", "argp_deg", "ta_deg", "tle_line1", "tle_line2"},
-          "[" + parent.field(key) + "]")
-      .check_keys();
-  OrbitSpec o;
-  if (t.has("tle_line1") || t.has("tle_line2")) {
-    for (const auto& k : elements)
-      if (t.has(k)) t.fail(k, "give either the elements or tle_line1 + tle_line2, not both");
-    o.tle_line1 = t.string("tle_line1", required, "must be the first line of a TLE (a string)");
-    o.tle_line2 = t.string("tle_line2", required, "must be the second line of a TLE (a string)");
-    try {
-      sgp4::parse_tle(*o.tle_line1, *o.tle_line2, "TLE");
-    } catch (const InputError& e) {
-      // parse_tle's `where` ends with the line it failed on ("TLE, line 2").
-      const bool second = e.where().size() >= 6 && e.where().ends_with("line 2");
-      t.fail(second ? "tle_line2" : "tle_line1", e.field() + " = " + e.value() + ": " + e.valid());
-    }
-    return o;
+  Keys keys = start_keys();
+  if (is_target) keys.push_back("raan");
+  t.takes(keys, "[" + parent.field(key) + "]").check_keys();
+  OrbitSpec o = read_start(t, StartBody{});
+  if (is_target) {
+    o.raan = t.choice("raan", std::string("moving"), {"moving", "free"});
+    if (o.raan == "free" && !o.is_elements())
+      t.fail("raan", "raan = \"free\" needs the target orbit as elements (a_km, e, i_deg, ...); a " + start_form(o) +
+                         " orbit has its node fixed by the state");
+    if (o.raan == "free" && t.has("raan_deg"))
+      t.fail("raan_deg", "with raan = \"free\" the node is the chaser's: leave raan_deg out");
   }
-  const double re = wgs84_a_km;
-  o.a_km = t.number(
-      "a_km", required, [&](double a) { return a > re && a <= budget::kMaxOrbitA_km; },
-      "must be a number > 6378.137 km (the Earth's equatorial radius) and <= 1e6 km (lotus run's budget: inside "
-      "the Earth's sphere of influence, ~9.2e5 km)");
-  o.e = t.number(
-      "e", required, [](double e) { return e >= 0.0 && e < 1.0; }, "must be a number in [0, 1)");
-  if (!(o.a_km * (1.0 - o.e) > re))
-    t.fail("a_km", "the perigee radius a (1 - e) = " + number_text(o.a_km * (1.0 - o.e)) +
-                       " km must be above the Earth's surface (6378.137 km)");
-  o.i_deg = t.number(
-      "i_deg", required, [](double i) { return i >= 0.0 && i <= 180.0; }, "must be a number in [0, 180] deg");
-  o.raan_deg = wrap_360(t.number("raan_deg", 0.0, any_value, "must be a finite number (deg)"));
-  o.argp_deg = wrap_360(t.number("argp_deg", 0.0, any_value, "must be a finite number (deg)"));
-  o.ta_deg = wrap_360(t.number("ta_deg", 0.0, any_value, "must be a finite number (deg)"));
   return o;
 }
 
@@ -315,7 +289,7 @@ Scenario parse_scenario(std::string_view toml_text, const std::string& file_name
     c.dry_mass_kg = t.number("dry_mass_kg", required, positive, kPositive);
     c.propellant_kg = t.number("propellant_kg", required, non_negative, kNonNegative);
     read_surfaces(t, c);
-    c.orbit = read_orbit(t, "orbit");
+    c.orbit = read_orbit(t, "orbit", false);
   }
 
   {
@@ -340,9 +314,33 @@ Scenario parse_scenario(std::string_view toml_text, const std::string& file_name
     TargetSpec& g = s.target;
     g.name = t.string("name", g.name, "must be a non-empty string");
     if (g.name.empty()) t.fail("name", "must be a non-empty string");
-    g.mass_kg = t.number("mass_kg", required, positive, kPositive);
-    read_surfaces(t, g);
-    g.orbit = read_orbit(t, "orbit");
+    // A target body (mass_kg and its surfaces: a chase and a capture need it) or only an orbit to
+    // transfer to: then it is a massless point (mass 1 kg as a placeholder, no surfaces).
+    g.has_body = t.has("mass_kg");
+    if (g.has_body) {
+      g.mass_kg = t.number("mass_kg", required, positive, kPositive);
+      read_surfaces(t, g);
+    } else {
+      for (const char* k : {"cd", "drag_area_m2", "cr", "srp_area_m2"})
+        if (t.has(k))
+          t.fail(k, "belongs to a target body: give mass_kg with it, or leave the surfaces out for a target orbit");
+      g.mass_kg = 1.0;
+      g.drag_area_m2 = g.srp_area_m2 = 0.0;
+    }
+    g.orbit = read_orbit(t, "orbit", true);
+  }
+  if (s.target.orbit.raan == "free") {
+    // The node of the chaser's plane at the epoch (the direction of r x v; GM does not enter): with
+    // equal nodes the angle between the planes is |i_target - i_chaser|, the smallest for the
+    // given inclinations (spherical trigonometry: cos theta = cos i1 cos i2 + sin i1 sin i2 cos dRAAN).
+    const OrbitSpec& c = s.chaser.orbit;
+    double node_deg = c.raan_deg;
+    if (!c.is_elements()) {
+      const CartesianState<double> cs =
+          start_state(c, f, "chaser.orbit", iso8601_to_tt_s(s.epoch_utc), StartBody{}.mu_km3_s2);
+      node_deg = cartesian_to_keplerian(cs, StartBody{}.mu_km3_s2).raan * deg_per_rad;
+    }
+    s.target.orbit.raan_deg = node_deg;
   }
 
   {
@@ -358,6 +356,13 @@ Scenario parse_scenario(std::string_view toml_text, const std::string& file_name
                            "phase names must be unique; phase[" + std::to_string(j) + "] has it already");
     }
     check_phase_order(s.phases, f);
+    for (std::size_t i = 0; i < s.phases.size() && !s.target.has_body; ++i)
+      if (s.phases[i].kind == "chase" || s.phases[i].kind == "capture")
+        throw InputError(f, "phase[" + std::to_string(i) + "].kind", "\"" + s.phases[i].kind + "\"",
+                         "a " + s.phases[i].kind +
+                             " phase needs a target body: give [target] mass_kg (and cd, "
+                             "drag_area_m2, cr, srp_area_m2), or fly transfer, deorbit and decay phases only (phase '" +
+                             s.phases[i].name + "')");
   }
 
   if (Table t = top.table("output", false); t.present()) {

@@ -306,7 +306,8 @@ int sweep_command(const SweepOptions& opt, std::ostream& out, std::ostream& err)
   // Each case's resolved scenario (the canonical input of its key; studies/store/case_key.hpp)
   // and the options that change its result.
   const std::string forces = sf.forces.value_or(base.propagator.forces);
-  const bool with_tle = base.chaser.orbit.tle_line1.has_value() || base.target.orbit.tle_line1.has_value();
+  // a TLE or a TEME state needs the EOP table
+  const bool with_tle = !base.chaser.orbit.is_elements() || !base.target.orbit.is_elements();
   const std::vector<DataFileHash> data = data_file_hashes(data_files_of_preset(forces, with_tle));
   const std::string options_text = fmt::format("options forces={} alternatives={} capture_sweep={}\n",
                                                sf.forces.value_or("(scenario)"), sf.alternatives, sf.capture_sweep);
