@@ -2,6 +2,7 @@
 // One trajectory, one call: the integrator chosen at run time. (The batch engine flies many at
 // once with the same templated system and engine.)
 #include <array>
+#include <functional>
 #include <string_view>
 
 #include "core/dynamics/orbit_system.hpp"
@@ -28,5 +29,12 @@ struct PropagationResult {
 /// Propagates y0 from t0_s to t1_s (either direction) under `sys`.
 PropagationResult propagate(const OrbitSystem<double>& sys, const std::array<double, 7>& y0, double t0_s, double t1_s,
                             Method method, const ode::Settings& settings);
+
+/// Called with the start and then after every accepted step: time (s from the epoch) and state.
+using StepObserver = std::function<void(double t_s, const std::array<double, 7>& y)>;
+/// The same, telling `on_step` each accepted step; the steps are those of the call above (the
+/// observer only looks), so the result is the same bit for bit.
+PropagationResult propagate(const OrbitSystem<double>& sys, const std::array<double, 7>& y0, double t0_s, double t1_s,
+                            Method method, const ode::Settings& settings, const StepObserver& on_step);
 
 }  // namespace lotus

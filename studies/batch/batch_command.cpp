@@ -33,6 +33,7 @@
 #include "studies/output/atomic_write.hpp"
 #include "studies/output/manifest.hpp"
 #include "studies/output/output_folder.hpp"
+#include "studies/oem/oem.hpp"
 
 namespace lotus::studies {
 
@@ -355,12 +356,66 @@ BatchCaseOutput decode_case(const StoredCase& c, std::optional<std::size_t>& ref
   return o;
 }
 
+// ---- --oem: the recorded cases as CCSDS OEM 3.0 (studies/oem/) ------------------------------------
+
+/// An OEM needs an absolute epoch and Earth-centred km and s: every recorded case must have an
+/// epoch_utc and a forces preset (a {mu_km3_s2, re_km} point mass may be in canonical units).
+void check_oem_cases(const BatchFile& bf, const std::string& file) {
+  for (std::size_t i = 0; i < bf.cases.size(); ++i) {
+    const BatchCaseEntry& e = bf.cases[i];
+    if (!e.spec || e.spec->record_every_s <= 0.0) continue;
+    if (e.spec->epoch_utc.empty())
+      throw InputError(file, fmt::format("case[{}].epoch_utc", i), "missing",
+                       fmt::format("--oem writes case '{}' (recorded) with absolute epochs: give it an epoch_utc, or "
+                                   "drop --oem",
+                                   e.name));
+    if (e.spec->forces_key.rfind("preset=", 0) != 0)
+      throw InputError(file, fmt::format("case[{}].forces", i), e.spec->forces_key,
+                       fmt::format("--oem writes case '{}' (recorded) as Earth-centred km and km/s: it needs a forces "
+                                   "preset (two-body, j2, ...), not a point mass that may be in canonical units",
+                                   e.name));
+  }
+}
+
+/// samples/<name>.oem of each recorded case, from the stored rows (as the CSV files are).
+void write_case_oems(const BatchFile& bf, const std::vector<StoredCase>& rows, OutputFolder& folder) {
+  const std::string created = oem_creation_date();
+  for (const StoredCase& row : rows) {
+    std::optional<std::size_t> reference;
+    const BatchCaseOutput o = decode_case(row, reference);
+    if (o.samples.empty() || o.index >= bf.cases.size() || !bf.cases[o.index].spec) continue;
+    const BatchCaseSpec& c = *bf.cases[o.index].spec;
+    OemMessage m;
+    m.header.creation_date = created;
+    m.header.originator = "lotus";
+    m.header.comments = {fmt::format("lotus {} batch {}: case {} '{}', law {}, scheme {}, status {}", version(),
+                                     bf.file, o.index, o.name, o.law, o.scheme, o.status),
+                         fmt::format("the case's samples (record_every_s = {} s, and its end)", c.record_every_s)};
+    OemSegment seg;
+    seg.meta.object_name = o.name;
+    seg.meta.object_id = o.name;
+    for (const batch::SampleRow& r : o.samples)
+      seg.states.push_back({c.epoch_tt_s + r.t_s, r.state.r_km, r.state.v_km_s, {}});
+    drop_repeated_epochs(seg);  // the end sample may fall within a microsecond of the last one
+    seg.meta.start_tt_s = seg.states.front().tt_s;
+    seg.meta.stop_tt_s = seg.states.back().tt_s;
+    if (seg.states.size() > 1) {
+      seg.meta.interpolation = "HERMITE";
+      seg.meta.interpolation_degree = static_cast<int>(std::min<std::size_t>(7, seg.states.size() - 1));
+    }
+    m.segments.push_back(std::move(seg));
+    write_oem(folder, "samples/" + o.name + ".oem", m,
+              "case '" + o.name + "' samples as CCSDS OEM 3.0 (GCRF, UTC, km and km/s)");
+  }
+}
+
 /// The command that continues this run (printed when a signal stops it).
 std::string resume_command(const BatchCommandOptions& opt, const std::string& dir) {
   std::vector<std::string> w{opt.program, "batch", opt.file, "--out", dir, "--resume"};
   if (opt.threads > 0) w.insert(w.end(), {"--threads", std::to_string(opt.threads)});
   if (opt.shard) w.insert(w.end(), {"--shard", opt.shard->text()});
   if (opt.json) w.push_back("--json");
+  if (opt.oem) w.push_back("--oem");
   return shell_command(w);
 }
 
@@ -382,6 +437,7 @@ int batch_command(const BatchCommandOptions& opt, std::ostream& out, std::ostrea
   if (opt.threads < 0)
     throw InputError(kWhere, "--threads", std::to_string(opt.threads), "must be >= 0 (0: all cores)");
   const BatchFile bf = load_batch_file(opt.file);
+  if (opt.oem) check_oem_cases(bf, opt.file);
   namespace fs = std::filesystem;
   const std::string dir = opt.out_dir.empty() ? "results/" + fs::path(opt.file).stem().string() : opt.out_dir;
   const int threads = opt.threads > 0 ? opt.threads : tbb::this_task_arena::max_concurrency();
@@ -487,6 +543,7 @@ int batch_command(const BatchCommandOptions& opt, std::ostream& out, std::ostrea
         if (fs::is_directory(dir + "/samples"))
           for (const auto& e : fs::directory_iterator(dir + "/samples"))
             folder.record("samples/" + e.path().filename().string());
+        if (opt.oem) write_case_oems(bf, rows, folder);
         // (Not this process's count of flown cases: a resumed run's manifest equals an uninterrupted
         // one's but for the times; `--json` prints this process's figures.)
         manifest.details() = {{"cases", bf.cases.size()}, {"groups", g.groups.size()}};

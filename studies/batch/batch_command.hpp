@@ -29,6 +29,9 @@
 //   results.sqlite  the results store (studies/store/README.md): each block of --block-cases
 //                 cases (default 1,024; one batch-engine call each) is committed as it finishes;
 //                 --resume continues a killed run, --shard K/N flies a part for `lotus merge`.
+//   samples/<name>.oem  with --oem: the same samples as a CCSDS OEM 3.0 (one segment; GCRF, UTC,
+//                 km, km/s; studies/oem/README.md). Written by the command at its end (not by
+//                 `lotus merge`); a resumed run writes them again, alike but for CREATION_DATE.
 //   samples/<name>.csv  per recorded case (record_every_s > 0): the rows of batch::sample_rows,
 //                 t_s, Cartesian state, elements, mass, thrust angles (deg), throttle, and, with a
 //                 reference case, the RIC state relative to it (ric_*_km, ric_v*_km_s); the
@@ -65,6 +68,9 @@ struct BatchCommandOptions {
   /// Cases per batch-engine call and per store commit (a kill loses at most the block in flight;
   /// studies/store/README.md has the measured cost of smaller blocks).
   std::size_t block_cases = 1024;
+  /// --oem: also samples/<name>.oem, each recorded case's samples as a CCSDS OEM 3.0 (studies/oem/);
+  /// every recorded case then needs an epoch_utc and a forces preset (Earth, km, s)
+  bool oem = false;
 };
 
 struct BatchCaseOutput {

@@ -77,6 +77,9 @@ int main(int argc, char** argv) {
   p->add_option("--atol", prop.atol, "Absolute tolerance [km, km/s, kg]")->capture_default_str();
   p->add_option("--step-s", prop.step_s, "Fixed step of rk4 [s]")->capture_default_str();
   p->add_flag("--json", prop.json, "Print one JSON object instead of text");
+  p->add_option("--oem", prop.oem_file,
+                "Also write the trajectory to this file as a CCSDS OEM 3.0 (GCRF, UTC; the start and every "
+                "integrator step)");
 
   lotus::studies::FidelityOptions fid;
   auto* f =
@@ -278,6 +281,9 @@ int main(int argc, char** argv) {
   ba->add_option("--out", bat.out_dir, "Results folder (default: results/<file stem>)");
   ba->add_option("--threads", bat.threads, "Threads (0 = all cores)")->capture_default_str();
   ba->add_flag("--json", bat.json, "Print the JSON summary on stdout");
+  ba->add_flag("--oem", bat.oem,
+               "Also write samples/<name>.oem: each recorded case's samples as a CCSDS OEM 3.0 (GCRF, UTC; needs "
+               "epoch_utc and a forces preset)");
   std::string bat_shard;
   ba->add_flag("--resume", bat.resume, "Continue the killed or interrupted run whose results store is in --out");
   ba->add_flag("--overwrite", bat.overwrite, kOverwriteHelp)->excludes("--resume");

@@ -2,6 +2,7 @@
 
 #include <fmt/format.h>
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <limits>
@@ -13,7 +14,9 @@
 #include "core/errors/input_error.hpp"
 #include "core/propagation/propagate.hpp"
 #include "core/time/time.hpp"
+#include "core/version/version.hpp"
 #include "studies/forces/presets.hpp"
+#include "studies/oem/oem.hpp"
 #include "studies/scenario/toml_reader.hpp"
 #include "studies/start/start_reader.hpp"
 
@@ -64,6 +67,38 @@ ForceModel force_model(const PropagateOptions& opt, double epoch_tt_s) {
   fm.srp = opt.srp;
   fm.validate(kWhere);
   return fm;
+}
+}  // namespace
+
+namespace {
+/// --oem: the start and every accepted step as one segment of a CCSDS OEM 3.0 (studies/oem/),
+/// written atomically; returns the number of data lines. The states are the integrator's own
+/// (no interpolation); a backward run is written in increasing time.
+std::size_t write_steps_oem(const PropagateOptions& opt, double epoch_tt_s,
+                            std::vector<std::pair<double, std::array<double, 7>>> steps) {
+  if (steps.size() > 1 && steps.front().first > steps.back().first) std::reverse(steps.begin(), steps.end());
+  OemMessage m;
+  m.header.creation_date = oem_creation_date();
+  m.header.originator = "lotus";
+  m.header.comments = {
+      fmt::format("lotus {} propagate: {}, forces {} (gravity {}), drag {}{}{}{}, rtol {:g}, atol {:g}", version(),
+                  opt.integrator, opt.forces, opt.gravity, opt.drag, opt.sun ? ", Sun" : "", opt.moon ? ", Moon" : "",
+                  opt.srp ? ", SRP" : "", opt.rtol, opt.atol),
+      "one data line per accepted integrator step (the integrator's states, not interpolated)"};
+  OemSegment seg;
+  seg.meta.object_name = "lotus propagate";
+  seg.meta.object_id = "lotus-propagate";
+  for (const auto& [t, y] : steps) seg.states.push_back({epoch_tt_s + t, {y[0], y[1], y[2]}, {y[3], y[4], y[5]}, {}});
+  drop_repeated_epochs(seg);  // a last step shorter than the printed microsecond
+  seg.meta.start_tt_s = seg.states.front().tt_s;
+  seg.meta.stop_tt_s = seg.states.back().tt_s;
+  if (seg.states.size() > 1) {
+    seg.meta.interpolation = "HERMITE";
+    seg.meta.interpolation_degree = static_cast<int>(std::min<std::size_t>(7, seg.states.size() - 1));
+  }
+  m.segments.push_back(std::move(seg));
+  write_oem_file(opt.oem_file, m);
+  return m.segments[0].states.size();
 }
 }  // namespace
 
@@ -126,9 +161,13 @@ void run_propagate(const PropagateOptions& opt, std::ostream& out) {
   sys.forces = fm;
   sys.altitude_floor_km = 0.0;
   sys.epoch_tt_s = epoch_tt_s;
+  std::vector<std::pair<double, std::array<double, 7>>> steps;  // for --oem: the start and every accepted step
+  StepObserver on_step;
+  if (!opt.oem_file.empty()) on_step = [&](double t, const std::array<double, 7>& y) { steps.emplace_back(t, y); };
   const auto t_start = std::chrono::steady_clock::now();
-  const PropagationResult r = propagate(sys, y0, 0.0, opt.duration_s, method, s);
+  const PropagationResult r = propagate(sys, y0, 0.0, opt.duration_s, method, s, on_step);
   const double wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t_start).count();
+  const std::size_t oem_lines = opt.oem_file.empty() ? 0 : write_steps_oem(opt, epoch_tt_s, steps);
 
   if (opt.json) {
     nlohmann::json j;
@@ -151,6 +190,7 @@ void run_propagate(const PropagateOptions& opt, std::ostream& out) {
     j["rejected_steps"] = r.rejected;
     j["rhs_evaluations"] = r.fevals;
     j["wall_time_s"] = wall_s;
+    if (!opt.oem_file.empty()) j["oem"] = {{"file", opt.oem_file}, {"lines", oem_lines}};
     out << j.dump(2) << "\n";
     return;
   }
@@ -165,6 +205,9 @@ void run_propagate(const PropagateOptions& opt, std::ostream& out) {
   out << fmt::format("  steps      {} accepted, {} rejected, {} right-hand-side evaluations\n", r.steps, r.rejected,
                      r.fevals);
   out << fmt::format("  time taken {:.3f} ms\n", wall_s * 1e3);
+  if (!opt.oem_file.empty())
+    out << fmt::format("  oem        {} (CCSDS OEM 3.0, GCRF, UTC: {} lines, one per integrator step)\n", opt.oem_file,
+                       oem_lines);
 }
 
 }  // namespace lotus::studies

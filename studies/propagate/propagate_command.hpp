@@ -34,6 +34,9 @@ struct PropagateOptions {
   double atol = 1e-12;
   double step_s = 10.0;  ///< fixed step of rk4
   bool json = false;
+  /// --oem FILE: also write the trajectory (the start and every accepted integrator step) there as
+  /// a CCSDS OEM 3.0 (studies/oem/README.md); empty: none.
+  std::string oem_file;
 };
 
 /// Runs the propagation and writes the report to `out`. Throws InputError on bad options.

@@ -9,12 +9,17 @@
 #include <filesystem>
 #include <fstream>
 #include <sstream>
+#include <nlohmann/json.hpp>
 #include <string>
 
 #include "core/errors/input_error.hpp"
 #include "core/time/time.hpp"
+#include "core/constants/constants.hpp"
+#include "core/propagation/propagate.hpp"
+#include "studies/batch/batch_command.hpp"
 #include "studies/mission/mission_runner.hpp"
 #include "studies/oem/oem.hpp"
+#include "studies/propagate/propagate_command.hpp"
 #include "studies/report/mission_report.hpp"
 
 using namespace lotus;
@@ -584,5 +589,121 @@ TEST(MissionOem, ASegmentAtEveryImpulseAndPhaseCoveringTheMission) {
   for (std::size_t k = 1; k < t.segments.size(); ++k) {
     EXPECT_EQ(t.segments[k].meta.start_tt_s, t.segments[k - 1].meta.stop_tt_s);
     EXPECT_LE(norm(t.segments[k].states.front().r_km - t.segments[k - 1].states.back().r_km), 2e-10);
+  }
+}
+
+TEST(PropagateOem, EveryIntegratorStepAsOneSegment) {
+  // lotus propagate's default case (the one-day LEO orbit of the validation suite), two-body:
+  // the OEM holds the start and every step; the last line is the printed final state.
+  PropagateOptions opt;
+  opt.forces = "two-body";
+  opt.duration_s = 6000.0;
+  opt.json = true;
+  opt.oem_file = std::string(LOTUS_BINARY_DIR) + "/test_oem_propagate.oem";
+  std::ostringstream out;
+  run_propagate(opt, out);
+  const nlohmann::json j = nlohmann::json::parse(out.str());
+  const OemMessage m = read_oem_file(opt.oem_file);
+  ASSERT_EQ(m.segments.size(), 1u);
+  const OemSegment& g = m.segments[0];
+  EXPECT_EQ(j["oem"]["lines"].get<std::size_t>(), g.states.size());
+  EXPECT_EQ(j["steps"].get<long>() + 1, static_cast<long>(g.states.size()));  // the start and each accepted step
+  const double t0 = iso8601_to_tt_s(opt.epoch_utc);
+  EXPECT_NEAR(g.meta.start_tt_s, t0, 1e-6);
+  EXPECT_NEAR(g.meta.stop_tt_s, t0 + 6000.0, 1e-6);
+  // The first line is the start, the last the final state printed in the JSON (to 1e-10 km).
+  for (int q = 0; q < 3; ++q) {
+    EXPECT_NEAR((&g.states.front().r_km.x)[q], opt.state[static_cast<std::size_t>(q)], 1e-10);
+    EXPECT_NEAR((&g.states.back().r_km.x)[q], j["r_km"][q].get<double>(), 1e-10);
+    EXPECT_NEAR((&g.states.back().v_km_s.x)[q], j["v_km_s"][q].get<double>(), 1e-13);
+  }
+  // Two-body: every line on the start's orbit, the specific energy v^2/2 - mu/r constant (vis-viva)
+  // to the integrator's tolerance (rtol 1e-12; 1e-9 relative allowed here) and the printed digits.
+  const double mu = egm96.mu_km3_s2;
+  const auto energy = [&](const OemState& s) { return 0.5 * norm2(s.v_km_s) - mu / norm(s.r_km); };
+  double worst = 0.0;
+  for (const OemState& s : g.states) worst = std::max(worst, std::abs(energy(s) / energy(g.states[0]) - 1.0));
+  std::printf("propagate --oem: %zu lines, energy constant to %.3g (relative)\n", g.states.size(), worst);
+  EXPECT_LT(worst, 1e-9);
+  // The observer only looks: with and without it the final state is the same bit for bit.
+  OrbitSystem<double> sys;
+  sys.forces = propagate_force_model(opt, t0);
+  sys.epoch_tt_s = t0;
+  ode::Settings st;
+  st.rtol = opt.rtol;
+  st.atol = opt.atol;
+  const std::array<double, 7> y0{opt.state[0], opt.state[1], opt.state[2], opt.state[3],
+                                 opt.state[4], opt.state[5], opt.mass_kg};
+  std::size_t seen = 0;
+  const PropagationResult a = propagate(sys, y0, 0.0, 6000.0, Method::dop853, st);
+  const PropagationResult b =
+      propagate(sys, y0, 0.0, 6000.0, Method::dop853, st, [&](double, const std::array<double, 7>&) { ++seen; });
+  EXPECT_EQ(a.y, b.y);
+  EXPECT_EQ(static_cast<long>(seen), a.steps + 1);
+}
+
+TEST(BatchOem, RecordedCasesAsOemBesideTheirCsv) {
+  const std::string dir = std::string(LOTUS_BINARY_DIR) + "/test_oem_batch";
+  const std::string file = dir + ".toml";
+  std::filesystem::remove_all(dir);
+  {
+    std::ofstream f(file);
+    f << "[defaults]\nepoch_utc = \"2022-01-20T06:15:00\"\n"
+         "keplerian = { a_km = 6878.137, e = 0.001, i_deg = 51.6, raan_deg = 30.0 }\n"
+         "spacecraft = { mass_kg = 100.0 }\nforces = { preset = \"two-body\" }\nlaw = \"coast\"\n"
+         "duration_s = 5000.0\n\n"
+         "[[case]]\nname = \"recorded\"\nrecord_every_s = 60.0\n\n"
+         "[[case]]\nname = \"not-recorded\"\n";
+  }
+  BatchCommandOptions opt;
+  opt.file = file;
+  opt.out_dir = dir;
+  opt.oem = true;
+  std::ostringstream out, err;
+  ASSERT_EQ(batch_command(opt, out, err), 0) << err.str();
+  EXPECT_FALSE(std::filesystem::exists(dir + "/samples/not-recorded.oem"));
+  const OemMessage m = read_oem_file(dir + "/samples/recorded.oem");
+  ASSERT_EQ(m.segments.size(), 1u);
+  const OemSegment& g = m.segments[0];
+  EXPECT_EQ(g.meta.object_name, "recorded");
+  // The same rows as samples/recorded.csv: t_s and the state, to the printed precision.
+  std::ifstream csv(dir + "/samples/recorded.csv");
+  std::string line;
+  std::getline(csv, line);  // header
+  const double t0 = iso8601_to_tt_s("2022-01-20T06:15:00Z");
+  std::size_t n = 0;
+  double worst = 0.0;
+  while (std::getline(csv, line)) {
+    std::istringstream ls(line);
+    std::array<double, 7> v{};
+    for (double& x : v) {
+      std::string cell;
+      std::getline(ls, cell, ',');
+      x = std::stod(cell);
+    }
+    ASSERT_LT(n, g.states.size());
+    EXPECT_NEAR(g.states[n].tt_s, t0 + v[0], 1e-6);
+    worst = std::max({worst, norm(g.states[n].r_km - Vec3<double>{v[1], v[2], v[3]}),
+                      norm(g.states[n].v_km_s - Vec3<double>{v[4], v[5], v[6]}) * 1e3});
+    ++n;
+  }
+  std::printf("batch --oem: %zu lines, against the CSV within %.3g (km; km/s x 1e3)\n", n, worst);
+  EXPECT_EQ(n, g.states.size());
+  EXPECT_GE(n, 84u);  // 0, 60, ..., 4980 s and the end at 5000 s
+  EXPECT_LT(worst, 1e-9);
+  // A recorded case without an epoch cannot be written: refused before flying, naming the case.
+  {
+    std::ofstream f(file);
+    f << "[[case]]\nname = \"no-epoch\"\nkeplerian = { a_km = 6878.137, e = 0.001, i_deg = 51.6 }\n"
+         "spacecraft = { mass_kg = 100.0 }\nforces = { preset = \"two-body\" }\nlaw = \"coast\"\n"
+         "duration_s = 600.0\nrecord_every_s = 60.0\n";
+  }
+  opt.overwrite = true;
+  try {
+    (void)batch_command(opt, out, err);
+    ADD_FAILURE() << "no InputError";
+  } catch (const InputError& e) {
+    std::printf("  %s\n", e.what());
+    EXPECT_EQ(e.field(), "case[0].epoch_utc");
   }
 }
