@@ -64,6 +64,12 @@ struct QLawConfig {
   QLawCoasting coasting{};
   QLawConvergence convergence = QLawConvergence::max_ratio;
   bool exact_hk_max = false;  ///< false: Varga & Perez eq. 17-18 (as pyqlaw); true: true maxima
+  /// The node is free: only the target's inclination, tan(i_t/2) = |(h_t, k_t)|, is aimed at, on
+  /// the current node (the h, k target is the point of that circle at the state's RAAN; its
+  /// distance is |tan(i/2) - tan(i_t/2)|), in Q and in the convergence test. For plane changes
+  /// under J2, whose node drifts by degrees a day in LEO: a fixed (h_t, k_t) makes the law hold
+  /// the epoch's node against the drift (issue 14's 6U raise).
+  bool raan_free = false;
   bool operator==(const QLawConfig&) const = default;
 };
 
@@ -168,11 +174,25 @@ class QLaw {
     for (std::size_t i = 0; i < 4; ++i) set_lane(lp.target_fghk[i], l, t[i]);
   }
 
+  /// The h, k errors against the target (th, tk): plain differences, or with raan_free the
+  /// radial ones, (h, k) (1 - tan(i_t/2) / tan(i/2)): the target circle's point on the state's
+  /// node (at i = 0, where the node is undefined, the node at 0).
+  template <class T, class G>
+  std::array<T, 2> hk_error(const T& h, const T& k, const G& th, const G& tk) const {
+    if (!cfg_.raan_free) return {h - th, k - tk};
+    const T rho = lm::sqrt(h * h + k * k);
+    const T rho_t = lm::sqrt(T(th) * T(th) + T(tk) * T(tk));
+    const mask_t<T> has_node = rho > T(1e-14);
+    const T scale = T(1.0) - rho_t / select(has_node, rho, T(1.0));
+    return {select(has_node, h * scale, -rho_t), select(has_node, k * scale, T(0.0))};
+  }
+
   template <class T>
   T convergence(const CartesianState<T>& s) const {
     const QLawElements<T> oe = elements(s);
     const MeeA<double>& t = cfg_.target;
-    const std::array<T, 5> err{oe.a_km - t.a_km, oe.f - t.f, oe.g - t.g, oe.h - t.h, oe.k - t.k};
+    const std::array<T, 2> ehk = hk_error(oe.h, oe.k, t.h, t.k);
+    const std::array<T, 5> err{oe.a_km - t.a_km, oe.f - t.f, oe.g - t.g, ehk[0], ehk[1]};
     const T v = qlaw_detail::convergence_value(err, cfg_.tolerances, cfg_.weights, cfg_.convergence);
     return select(is_finite(v), v, T(1.0));
   }
@@ -277,7 +297,11 @@ class QLaw {
     dl[3] = {0.5 * inv_a, dsq_f - dden_h_df * inv_dh, dsq_g - dden_h_dg * inv_dh, dls_h, dls_k};
     dl[4] = {0.5 * inv_a, dsq_f - dden_k_df * inv_dk, dsq_g - dden_k_dg * inv_dk, dls_h, dls_k};
 
-    const array<T, 5> delta{a - t.a_km, f - tg[0], g - tg[1], h - tg[2], k - tg[3]};
+    // raan_free: the radial h, k errors, with the target frozen on the current node for the
+    // gradient (d/dh of (rho - rho_t)^2 = 2 (rho - rho_t) h / rho = 2 delta_h: exact where the
+    // h and k scales x agree, i.e. to O(e))
+    const array<T, 2> ehk = hk_error(h, k, tg[2], tg[3]);
+    const array<T, 5> delta{a - t.a_km, f - tg[0], g - tg[1], ehk[0], ehk[1]};
     const array<T, 5> ddelta{T(1.0), T(1.0), T(1.0), T(1.0), T(1.0)};
     const qlaw_detail::ScaleA<T> sa = qlaw_detail::scale_a(a, t.a_km, cfg_.shaping);
     // r_p = a (1 - e): dr_p/da = 1 - e, dr_p/df = -a f/e, dr_p/dg = -a g/e
