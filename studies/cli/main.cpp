@@ -174,7 +174,10 @@ int main(int argc, char** argv) {
       ->capture_default_str();
   pa->add_option("--eps-evaluations", par.eps_max_evaluations, "COBYLA's budget of legs per epsilon value")
       ->capture_default_str();
-  pa->add_option("--hv-reference", par_ref, "Hypervolume reference point: tof_days,propellant_kg (default 8,8)")
+  pa->add_option(
+        "--hv-reference", par_ref,
+        "Hypervolume reference point: tof_days,propellant_kg (default: derived from the problem, the leg's time "
+        "limit and the propellant thrusting over it; summary.json names it)")
       ->expected(2)
       ->delimiter(',');
   pa->add_option("--threads", par.threads, "Threads (0 = all cores)")->capture_default_str();

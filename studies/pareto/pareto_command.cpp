@@ -114,8 +114,10 @@ void validate(const ParetoOptions& opt) {
   if (opt.eps_points < 0) throw InputError(kWhere, "--eps-points", std::to_string(opt.eps_points), "a number >= 0");
   if (opt.eps_max_evaluations < 1)
     throw InputError(kWhere, "--eps-evaluations", std::to_string(opt.eps_max_evaluations), "a number >= 1");
-  require_positive(kWhere, "--hv-reference[0] (tof, d)", opt.hv_reference[0]);
-  require_positive(kWhere, "--hv-reference[1] (propellant, kg)", opt.hv_reference[1]);
+  if (opt.hv_reference[0] != 0.0 || opt.hv_reference[1] != 0.0) {  // {0, 0}: derived (hv_reference_of)
+    require_positive(kWhere, "--hv-reference[0] (tof, d)", opt.hv_reference[0]);
+    require_positive(kWhere, "--hv-reference[1] (propellant, kg)", opt.hv_reference[1]);
+  }
   if (opt.threads < 0)
     throw InputError(kWhere, "--threads", std::to_string(opt.threads), "a number >= 0 (0: all cores)");
   if (opt.qlaw_node != "moving" && opt.qlaw_node != "fixed")
@@ -145,6 +147,26 @@ LegSetup set_up(const Scenario& sc, const ParetoOptions& opt) {
   static_cast<TransferLeg&>(s) = make_transfer_leg(sc, 0, forces, where);
   s.qlaw_moving = s.has_j2 && opt.qlaw_node == "moving";
   return s;
+}
+
+/// The hypervolume reference (pareto_command.hpp): given, or derived from the problem alone.
+std::array<double, 2> derived_or_given(const ParetoOptions& opt, const Scenario& sc, const LegSetup& s,
+                                       std::string& source) {
+  if (opt.hv_reference[0] != 0.0 || opt.hv_reference[1] != 0.0) {
+    source = "given: --hv-reference";
+    return opt.hv_reference;
+  }
+  const double limit_s = s.phase.law.max_duration_s;
+  const double delay_days = s.delay.given ? s.delay.hi : 0.0;
+  const double thrust_n = s.thrust.given ? s.thrust.hi : sc.thruster.thrust_n;
+  const double mdot_kg_s = thrust_n / (sc.thruster.isp_s * g0_m_s2);
+  const double burn_kg = mdot_kg_s * limit_s, m0 = s.start.mass_kg;
+  source = fmt::format(
+      "derived: tof = start delay {:g} d + the law's time limit {:g} d; propellant = min(F / (Isp g0) x time limit "
+      "= {:g} N / ({:g} s x {:g} m/s^2) x {:g} s = {:.6g} kg, start mass {:.6g} kg): every converged leg lies "
+      "inside",
+      delay_days, limit_s / 86400.0, thrust_n, sc.thruster.isp_s, g0_m_s2, limit_s, burn_kg, m0);
+  return {delay_days + limit_s / 86400.0, std::min(burn_kg, m0)};
 }
 
 std::vector<ParetoVariable> variables_of(const LegSetup& s, const std::string& law) {
@@ -397,6 +419,16 @@ std::vector<ParetoLeg> fly_pareto_legs(const ParetoOptions& opt, const std::stri
 }
 
 ParetoResult run_pareto(const ParetoOptions& opt, const std::function<void(const std::string&)>& log) {
+std::array<double, 2> hv_reference_of(const ParetoOptions& opt, std::string* source) {
+  validate(opt);
+  const Scenario sc = load_scenario(opt.file);
+  const LegSetup setup = set_up(sc, opt);
+  std::string words;
+  const std::array<double, 2> ref = derived_or_given(opt, sc, setup, words);
+  if (source) *source = words;
+  return ref;
+}
+
   // ---- options ----
   validate(opt);
   const Scenario sc = load_scenario(opt.file);
@@ -411,7 +443,7 @@ ParetoResult run_pareto(const ParetoOptions& opt, const std::function<void(const
   res.isp_s = sc.thruster.isp_s;
   res.rated_thrust_n = sc.thruster.thrust_n;
   res.qlaw_node = opt.qlaw_node;
-  res.hv_reference = opt.hv_reference;
+  res.hv_reference = derived_or_given(opt, sc, setup, res.hv_reference_source);
   {
     const double di = std::abs(setup.target.i - setup.chaser_i_rad);
     // Rocket equation mp = m0 (1 - exp(-dv / (Isp g0))) (core/propulsion/thruster.hpp).
@@ -503,7 +535,7 @@ ParetoResult run_pareto(const ParetoOptions& opt, const std::function<void(const
     });
     optim::PointSet fp;
     for (const ParetoLeg& l : lf.front) fp.push_back({l.tof_days, l.propellant_kg});
-    lf.hypervolume = optim::hypervolume_2d(fp, opt.hv_reference);
+    lf.hypervolume = optim::hypervolume_2d(fp, res.hv_reference);
     log_line(log, fmt::format("{}: {} legs flown, {} converged; front {} points (final population {}), hypervolume "
                               "{:.4f} d kg",
                               law, lf.evaluations, lf.converged, lf.front.size(), lf.final_population_front,
@@ -674,7 +706,10 @@ ParetoResult run_pareto(const ParetoOptions& opt, const std::function<void(const
       {"start_delay_days", range_json(setup.delay, 0.0)},
       {"start_mass_kg", res.start_mass_kg},
       {"isp_s", res.isp_s},
-      {"hv_reference", {{"tof_days", res.hv_reference[0]}, {"propellant_kg", res.hv_reference[1]}}},
+      {"hv_reference",
+       {{"tof_days", res.hv_reference[0]},
+        {"propellant_kg", res.hv_reference[1]},
+        {"source", res.hv_reference_source}}},
       {"bounds",
        {{"impulsive_optimum_dv_m_s", res.impulsive_dv_m_s},
         {"impulsive_optimum_propellant_kg", res.impulsive_propellant_kg},

@@ -66,7 +66,13 @@
 // at the stop, inclination i_target and node moved at the secular J2 rate from its osculating
 // value at the leg's start (the model fly_transfer_leg aims with).
 // Hypervolume: of each front against one reference point (hv_reference: tof [d], propellant [kg],
-// the same for both laws so that their values compare; points beyond it add nothing).
+// the same for both laws so that their values compare; points beyond it add nothing). Unless given
+// (--hv-reference), it is derived from the problem alone, so that it does not depend on the run's
+// randomness (seed, population) and bounds every converged leg: tof = the largest start delay + the
+// law's time limit max_duration_s (no converged leg takes longer), propellant = min(the mass flow at
+// the largest thrust F / (Isp g0) over that time limit, the start mass) (no leg burns more: it
+// thrusts at most all the time, and cannot burn more than it carries). summary.json names it:
+// "hv_reference": {"tof_days", "propellant_kg", "source": "derived: ..." | "given: --hv-reference"}.
 // Bounds reported beside the fronts: the impulsive optimum (Hohmann with the optimal split of the
 // plane change, core/maneuvers/impulsive.hpp hohmann_plane_change_optimal, between the scenario's
 // chaser and target a_km, plane change |i_target - i_chaser|) and Edelbaum's always-thrusting
@@ -102,7 +108,7 @@ struct ParetoOptions {
   std::uint64_t seed = 1;                           ///< NSGA-II seed (the same for each law)
   int eps_points = 8;                               ///< epsilon-constraint values per law (0: no refinement)
   int eps_max_evaluations = 40;                     ///< COBYLA's budget per eps
-  std::array<double, 2> hv_reference = {8.0, 8.0};  ///< tof [d], propellant [kg]
+  std::array<double, 2> hv_reference = {0.0, 0.0};  ///< tof [d], propellant [kg]; {0, 0}: derived (above)
   std::string qlaw_node = "moving";                 ///< --qlaw-node: moving | fixed (see above)
   std::string thrust_n;                             ///< --thrust-n: "" (the rated thrust), "F" or "LO:HI" [N]
   std::string start_delay_days;                     ///< --start-delay-days: "" (none), "D" or "LO:HI" [d]
@@ -167,7 +173,8 @@ struct ParetoResult {
   double debris_node_rate_deg_day = 0.0;  ///< secular J2 rate of the debris's node (0 without J2)
   double impulsive_dv_m_s = 0.0, impulsive_propellant_kg = 0.0;
   double edelbaum_dv_m_s = 0.0, edelbaum_propellant_kg = 0.0;
-  std::array<double, 2> hv_reference{};
+  std::array<double, 2> hv_reference{};  ///< the one in effect (given or derived)
+  std::string hv_reference_source;       ///< "derived: ..." or "given: --hv-reference"
   std::vector<LawFront> laws;
   std::string summary_json;  ///< file name
 };
@@ -175,6 +182,10 @@ struct ParetoResult {
 /// The decision variables of `law` for these options, in x's order (options validated as by
 /// run_pareto; the thrust range needs the scenario: its rated thrust).
 std::vector<ParetoVariable> pareto_variables(const ParetoOptions& opt, const std::string& law);
+
+/// The hypervolume reference run_pareto uses for `opt` (tof [d], propellant [kg]): opt.hv_reference
+/// when given, else derived from the scenario and the options (see above); `source` gets its words.
+std::array<double, 2> hv_reference_of(const ParetoOptions& opt, std::string* source = nullptr);
 
 /// Flies the study's leg (as run_pareto does) for each decision vector xs[k] (pareto_variables'
 /// order, inside the box), in parallel, stored by index. For tests and scratch studies.
