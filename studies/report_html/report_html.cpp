@@ -34,6 +34,8 @@ constexpr std::uintmax_t kMaxReadBytes = 64ull << 20;
 /// Sub-folder depth searched below DIR (batch's samples/, pareto's gto_geo/).
 constexpr int kMaxDepth = 3;
 constexpr std::size_t kMaxFiles = 5000;
+/// CSV files shown as tables (the others are listed under All files).
+constexpr std::size_t kMaxTables = 200;
 
 struct Entry {
   std::string rel;  ///< relative to DIR, '/'-separated
@@ -575,13 +577,24 @@ std::string build_report(const ReportOptions& opt, ReportFacts* facts_out, const
 
   {
     std::string h;
+    std::size_t not_shown = 0;
     for (const auto& [e, rows] : csvs) {
+      // A batch of thousands of cases has as many samples/*.csv: the page shows the first ones.
+      if (facts.tables.size() >= kMaxTables) {
+        ++not_shown;
+        continue;
+      }
       h += "<h3 id=\"csv-" + std::to_string(facts.tables.size()) + "\">" + html_escape(e->rel) + "</h3>";
       if (auto it = described.find(e->rel); it != described.end())
         h += "<p class=\"note\">" + html_escape(it->second) + "</p>";
       h += csv_table_html(rows, e->rel, opt.max_table_rows);
       facts.tables.push_back(e->rel);
     }
+    if (not_shown > 0)
+      h += fmt::format(
+          "<p class=\"more\">{} more CSV files are not shown as tables (the first {} are); All files lists "
+          "them.</p>\n",
+          not_shown, kMaxTables);
     if (!facts.tables.empty()) page.section("tables", "Tables (CSV)", h);
   }
 
@@ -706,7 +719,11 @@ std::string build_report(const ReportOptions& opt, ReportFacts* facts_out, const
     title = fs::path(summary["scenario"].get<std::string>()).stem().string();
   // A scenario given as a file (pareto's manifest names the file): its name without the folder.
   if (title.find('/') != std::string::npos || ext_of(title) == ".toml") title = fs::path(title).stem().string();
-  if (title.empty()) title = fs::path(opt.dir).lexically_normal().filename().string();
+  if (title.empty()) {
+    fs::path d = fs::path(opt.dir).lexically_normal();
+    if (d.filename().empty()) d = d.parent_path();  // "results/x/"
+    title = d.filename().string();
+  }
   if (title.empty() || title == ".") title = opt.dir;
   const std::string command = manifest.contains("command") ? scalar_text(manifest["command"]) : "lotus";
 

@@ -269,6 +269,23 @@ TEST(ReportFolder, PageOfASyntheticFolder) {
   fs::remove_all(d);
 }
 
+TEST(ReportFolder, AtMost200CsvTables) {
+  // A batch of many cases writes one samples/<name>.csv each: the page shows 200 tables and says
+  // how many more files there are (they are still listed under All files).
+  const fs::path d = fresh_dir("many");
+  put(d / "manifest.json", R"({"command":"lotus batch","outputs":[]})");
+  for (int i = 0; i < 203; ++i) put(d / "samples" / ("c" + std::to_string(i) + ".csv"), "t_s,x_km\n0,1\n");
+  ReportOptions o;
+  o.dir = d.string();
+  ReportFacts f;
+  const std::string h = build_report(o, &f);
+  EXPECT_EQ(f.tables.size(), 200u);
+  EXPECT_EQ(count(h, "<table class=\"data\""), 200u);
+  EXPECT_NE(h.find("3 more CSV files are not shown as tables (the first 200 are)"), std::string::npos);
+  EXPECT_NE(h.find("<code>samples/c202.csv</code>"), std::string::npos);  // listed
+  fs::remove_all(d);
+}
+
 TEST(ReportCommand, RefusesAnExistingPageUnlessOverwrite) {
   const fs::path d = fresh_dir("cmd");
   put(d / "manifest.json", R"({"command":"lotus batch","outputs":[]})");
