@@ -269,6 +269,21 @@ TEST(ReportFolder, PageOfASyntheticFolder) {
   fs::remove_all(d);
 }
 
+TEST(ReportFolder, OcpManifestIsAManifestToo) {
+  // `lotus ocp` writes manifest_ocp.json (it shares pareto's folder, studies/output/README.md).
+  const fs::path d = fresh_dir("ocp");
+  put(d / "manifest_ocp.json", R"({"command":"lotus ocp","run":{"scenario":"debris_chase"},"outputs":[]})");
+  put(d / "front_optimal_control.csv", "tof_d,propellant_kg,status\n1.7,5.79,solve_succeeded\n");
+  ReportOptions o;
+  o.dir = d.string();
+  ReportFacts f;
+  const std::string h = build_report(o, &f);
+  EXPECT_NE(h.find("<h3>manifest_ocp.json</h3>"), std::string::npos);
+  EXPECT_NE(h.find("<h1>debris_chase</h1>"), std::string::npos);
+  EXPECT_EQ(f.fronts, std::vector<std::string>{"front_optimal_control.csv"});
+  fs::remove_all(d);
+}
+
 TEST(ReportFolder, AtMost200CsvTables) {
   // A batch of many cases writes one samples/<name>.csv each: the page shows 200 tables and says
   // how many more files there are (they are still listed under All files).
