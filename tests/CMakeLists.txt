@@ -13,8 +13,9 @@ foreach(src ${LOTUS_TEST_SOURCES})
   target_compile_definitions(${name} PRIVATE LOTUS_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
     LOTUS_BINARY_DIR="${PROJECT_BINARY_DIR}")
   gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600)
-  # test_store_resume runs the built `lotus` (LOTUS_BINARY_DIR/studies/lotus).
-  if(name STREQUAL "test_store_resume")
+  # test_store_resume, test_resume_commands and test_progress run the built `lotus`
+  # (LOTUS_BINARY_DIR/studies/lotus).
+  if(name STREQUAL "test_store_resume" OR name STREQUAL "test_resume_commands" OR name STREQUAL "test_progress")
     add_dependencies(${name} lotus)
   endif()
 endforeach()
@@ -42,3 +43,9 @@ endif()
 add_test(NAME report_chromium COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/studies/report_chromium.py
   $<TARGET_FILE:lotus> ${PROJECT_SOURCE_DIR} ${PROJECT_BINARY_DIR}/test_report_chromium)
 set_tests_properties(report_chromium PROPERTIES LABELS browser TIMEOUT 600)
+
+# docs/tutorial_6u.md: its scenario pieces are the files, and its commands run and exit as it says
+# (tests/studies/tutorial_6u.py; about 2 minutes: a run, a small pareto and a 3-case sweep).
+add_test(NAME tutorial_6u COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/studies/tutorial_6u.py
+  $<TARGET_FILE:lotus> ${PROJECT_SOURCE_DIR} ${PROJECT_BINARY_DIR}/test_tutorial_6u)
+set_tests_properties(tutorial_6u PROPERTIES LABELS docs TIMEOUT 600)

@@ -491,7 +491,8 @@ int batch_command(const BatchCommandOptions& opt, std::ostream& out, std::ostrea
   RunStudyOptions ro;
   ro.dir = dir;
   ro.resume = opt.resume;
-  ro.progress = false;
+  ro.progress = opt.progress;
+  ro.json_progress = opt.json_progress;
   ro.threads = threads;
   ro.block_cases = std::max<std::size_t>(1, opt.block_cases);
   ro.order = order;

@@ -35,6 +35,10 @@ int main(int argc, char** argv) {
   app.set_version_flag("--version", std::string(lotus::version()));
   app.require_subcommand(1);
   // Every command that writes a folder refuses one that holds anything (studies/output/README.md).
+  // The progress display (studies/progress/progress.hpp): a terminal line, or JSON lines for programs.
+  const char* const kJsonProgressHelp =
+      "Progress as one JSON object per line on stderr (done, total, failed, rate_per_s, eta_s, phase; at most 4 a "
+      "second and the last), whether or not stderr is a terminal";
   const char* const kOverwriteHelp =
       "Replace the previous run's files in the output folder (those its manifest lists); "
       "without it an existing non-empty folder is refused";
@@ -105,7 +109,12 @@ int main(int argc, char** argv) {
   r->add_flag("--json", run.json, "Print the JSON summary on stdout (progress goes to stderr)");
   r->add_flag("--no-compare", no_compare, "Skip the alternative methods listed in `compare`");
   r->add_flag("--quiet", run.quiet, "No progress lines");
+  r->add_flag("--json-progress", run.json_progress, kJsonProgressHelp);
   r->add_flag("--overwrite", run.overwrite, kOverwriteHelp);
+  r->add_flag("--resume", run.resume,
+              "Continue the killed or interrupted run in --out at its next phase (its results store holds every "
+              "finished phase)")
+      ->excludes("--overwrite");
   bool no_plots = false;  // run, pareto, gto-geo-front: skip the plot step (studies/report/plot_step.hpp)
   r->add_flag("--no-plots", no_plots,
               "Skip the figures (drawn by studies/report/plot_mission.py with $LOTUS_PYTHON or the "
@@ -122,6 +131,7 @@ int main(int argc, char** argv) {
   sw->add_option("--threads", sweep_threads, "Threads (default: the sweep file's, 0 = all cores)");
   sw->add_flag("--json", sweep.json, "Print a JSON summary on stdout");
   sw->add_flag("--quiet", sweep_quiet, "No progress display");
+  sw->add_flag("--json-progress", sweep.json_progress, kJsonProgressHelp);
   // studies/store/README.md: resume, shards, MPI, Slurm
   std::string sweep_shard;
   bool sweep_mpi = false, sweep_slurm = false;
@@ -183,7 +193,12 @@ int main(int argc, char** argv) {
   pa->add_option("--threads", par.threads, "Threads (0 = all cores)")->capture_default_str();
   pa->add_flag("--json", par.json, "Print the JSON summary on stdout (progress goes to stderr)");
   pa->add_flag("--quiet", par.quiet, "No progress lines");
+  pa->add_flag("--json-progress", par.json_progress, kJsonProgressHelp);
   pa->add_flag("--overwrite", par.overwrite, kOverwriteHelp);
+  pa->add_flag("--resume", par.resume,
+               "Continue the killed or interrupted run in --out from its last finished generation or search round "
+               "(its results store)")
+      ->excludes("--overwrite");
   pa->add_flag("--no-plots", no_plots, "Skip the figures (studies/pareto/plot_pareto.py)");
   lotus::studies::add_pareto_options(pa, par);
 
@@ -287,6 +302,7 @@ int main(int argc, char** argv) {
   ba->add_flag("--oem", bat.oem,
                "Also write samples/<name>.oem: each recorded case's samples as a CCSDS OEM 3.0 (GCRF, UTC; needs "
                "epoch_utc and a forces preset)");
+  ba->add_flag("--json-progress", bat.json_progress, kJsonProgressHelp);
   std::string bat_shard;
   ba->add_flag("--resume", bat.resume, "Continue the killed or interrupted run whose results store is in --out");
   ba->add_flag("--overwrite", bat.overwrite, kOverwriteHelp)->excludes("--resume");
@@ -413,8 +429,9 @@ int main(int argc, char** argv) {
     if (pa->parsed()) {
       if (!par_forces.empty()) par.forces = par_forces;
       if (!par_ref.empty()) par.hv_reference = {par_ref[0], par_ref[1]};
+      par.program = argv[0];
       const int code = lotus::studies::pareto_command(par, std::cout, std::cerr);
-      if (!no_plots)
+      if (!no_plots && code < 128)  // not after a signal stopped it
         lotus::studies::plot_step("lotus pareto", "pareto/plot_pareto.py", par.out_dir,
                                   par.json ? std::cerr : std::cout);
       return code;
@@ -440,6 +457,7 @@ int main(int argc, char** argv) {
       if (!run_forces.empty()) run.forces = run_forces;
       run.alternatives = !no_compare;
       run.plots = !no_plots;
+      run.program = argv[0];
       return lotus::studies::run_command(run, std::cout, std::cerr);
     }
   } catch (const lotus::InputError& e) {

@@ -19,6 +19,7 @@
 #include "studies/mission/flight.hpp"
 #include "studies/mission/guided_leg.hpp"
 #include "studies/mission/leg_setup.hpp"
+#include "studies/mission/mission_checkpoint.hpp"
 
 namespace lotus::studies {
 
@@ -870,12 +871,34 @@ struct Mission {
 
   void run() {
     set_up();
-    Body b{0.0, mean_start(sc.chaser.orbit, initial_state(sc.chaser.orbit, "chaser.orbit"), fm_chaser),
-           sc.chaser.dry_mass_kg + sc.chaser.propellant_kg};
-    record(b);
+    Body b;
     res.status = "completed";
     Vec3<double> hold_aim{0.0, 0.0, 0.0};
-    for (std::size_t i = 0; i < sc.phases.size(); ++i) {
+    // --resume (studies/mission/mission_checkpoint.hpp): the stored phases restored, the rest flown.
+    std::size_t first = 0;
+    std::size_t history_mark = 0, alternatives_mark = 0;
+    if (opt.resume_from.empty()) {
+      b = {0.0, mean_start(sc.chaser.orbit, initial_state(sc.chaser.orbit, "chaser.orbit"), fm_chaser),
+           sc.chaser.dry_mass_kg + sc.chaser.propellant_kg};
+      record(b);
+    } else {
+      for (const std::string& payload : opt.resume_from) {
+        MissionCheckpoint c = decode_checkpoint(payload);
+        res.history.insert(res.history.end(), c.history.begin(), c.history.end());
+        res.transfer_alternatives.insert(res.transfer_alternatives.end(), c.alternatives.begin(), c.alternatives.end());
+        log(fmt::format("phase {}: stored (dv {:.3f} m/s, propellant {:.4f} kg)", c.phase.name, c.phase.dv_m_s,
+                        c.phase.propellant_kg));
+        res.phases.push_back(std::move(c.phase));
+        b = c.body;
+        hold_aim = c.hold_aim;
+        joined = c.joined;
+        at_capture = c.at_capture;
+      }
+      first = opt.resume_from.size();
+      history_mark = res.history.size();
+      alternatives_mark = res.transfer_alternatives.size();
+    }
+    for (std::size_t i = first; i < sc.phases.size(); ++i) {
       const PhaseSpec& ph = sc.phases[i];
       phase_index = static_cast<int>(i);
       PhaseResult pr;
@@ -966,6 +989,20 @@ struct Mission {
       res.phases.push_back(pr);
       log(fmt::format("  {}: dv {:.3f} m/s, propellant {:.4f} kg, ends {}", ph.name, pr.dv_m_s, pr.propellant_kg,
                       format_iso8601_tt_s(fc.epoch_tt_s + pr.t_end_s, 0)));
+      if (opt.phase_done) {
+        // the phase's checkpoint: what it added to the result and where the next phase starts
+        MissionCheckpoint c{pr,
+                            {res.history.begin() + static_cast<std::ptrdiff_t>(history_mark), res.history.end()},
+                            {res.transfer_alternatives.begin() + static_cast<std::ptrdiff_t>(alternatives_mark),
+                             res.transfer_alternatives.end()},
+                            b,
+                            hold_aim,
+                            joined,
+                            at_capture};
+        history_mark = res.history.size();
+        alternatives_mark = res.transfer_alternatives.size();
+        if (!opt.phase_done(i, encode_checkpoint(c))) throw MissionStopped(i + 1);
+      }
     }
     feasibility();
     if (res.status == "completed") capture_sweep();

@@ -131,7 +131,9 @@ void OutputFolder::apply_mode(const std::string& command, const std::vector<std:
                      "a new or empty folder (it holds " + std::to_string(present.size()) +
                          (present.size() == 1 ? " entry: " : " entries: ") + some +
                          "); pass --overwrite to replace the previous run's files" +
-                         (command == "sweep" || command == "batch" ? " or --resume to continue it" : "") +
+                         (command == "sweep" || command == "batch" || command == "pareto" || command == "run"
+                              ? " or --resume to continue it"
+                              : "") +
                          ", or choose another --out");
   }
   // --overwrite: remove what the previous run of this command wrote.

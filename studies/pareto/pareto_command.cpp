@@ -39,6 +39,10 @@
 #include "studies/output/atomic_write.hpp"
 #include "studies/output/manifest.hpp"
 #include "studies/output/output_folder.hpp"
+#include "studies/pareto/pareto_journal.hpp"
+#include "studies/progress/progress.hpp"
+#include "studies/store/journal.hpp"
+#include "studies/store/study.hpp"
 
 namespace lotus::studies {
 
@@ -418,7 +422,6 @@ std::vector<ParetoLeg> fly_pareto_legs(const ParetoOptions& opt, const std::stri
   return fly_batch(setup, law, vars, flat);
 }
 
-ParetoResult run_pareto(const ParetoOptions& opt, const std::function<void(const std::string&)>& log) {
 std::array<double, 2> hv_reference_of(const ParetoOptions& opt, std::string* source) {
   validate(opt);
   const Scenario sc = load_scenario(opt.file);
@@ -429,6 +432,8 @@ std::array<double, 2> hv_reference_of(const ParetoOptions& opt, std::string* sou
   return ref;
 }
 
+ParetoResult run_pareto(const ParetoOptions& opt, const std::function<void(const std::string&)>& log,
+                        const ParetoHooks& hooks) {
   // ---- options ----
   validate(opt);
   const Scenario sc = load_scenario(opt.file);
@@ -486,8 +491,14 @@ std::array<double, 2> hv_reference_of(const ParetoOptions& opt, std::string* sou
       return std::vector<double>{l.tof_days, l.propellant_kg, l.converged() ? 0.0 : 1.0};
     };
     def.fitness = [&](std::span<const double> x) { return fitness_of(fly_case(setup, law, vars, x.data())); };
+    if (hooks.progress) hooks.progress->start("pareto " + law, opt.population * (opt.generations + 1));
     def.batch_fitness = [&](std::span<const double> xs) {
-      std::vector<ParetoLeg> legs = fly_batch(setup, law, vars, xs);
+      // A stored generation is replayed, a new one flown and stored (studies/pareto/pareto_journal.hpp).
+      const std::string label = fmt::format("{} generation {}", law, generation);
+      const std::optional<std::string> was = hooks.journal ? hooks.journal->replay(label) : std::nullopt;
+      std::vector<ParetoLeg> legs =
+          was ? decode_generation(*was, {xs.begin(), xs.end()}, label) : fly_batch(setup, law, vars, xs);
+      if (!was && hooks.journal) hooks.journal->append(label, encode_generation({xs.begin(), xs.end()}, legs));
       std::vector<double> f;
       std::size_t ok = 0;
       for (ParetoLeg& l : legs) {
@@ -497,9 +508,12 @@ std::array<double, 2> hv_reference_of(const ParetoOptions& opt, std::string* sou
         l.generation = generation;
         flown.push_back(l);
       }
-      log_line(log, fmt::format("{}: generation {}/{}: {} legs, {} converged", law, generation, opt.generations,
-                                legs.size(), ok));
+      log_line(log, fmt::format("{}: generation {}/{}: {} legs, {} converged{}", law, generation, opt.generations,
+                                legs.size(), ok, was ? " (stored)" : ""));
       ++generation;
+      if (hooks.progress) hooks.progress->add(legs.size(), legs.size() - ok);
+      // SIGINT / SIGTERM: the generation in flight is stored; stop before the next one
+      if (hooks.journal && stop_signal() != 0) throw StudyStopped(stop_signal());
       return f;
     };
     const optim::Problem problem(std::move(def));
@@ -571,6 +585,7 @@ std::array<double, 2> hv_reference_of(const ParetoOptions& opt, std::string* sou
   // The searches run at once, each in a thread of its own, their legs flown in lockstep on the
   // batch engine (Lockstep: every round, the legs all waiting searches asked for, one batch per law).
   Lockstep lockstep(tasks.size());
+  if (hooks.progress) hooks.progress->start("pareto eps searches", tasks.size());
   auto search = [&](std::size_t ti) {
     EpsTask& t = tasks[ti];
     const std::string& law = res.laws[t.law].law;
@@ -605,8 +620,20 @@ std::array<double, 2> hv_reference_of(const ParetoOptions& opt, std::string* sou
     t.p.best = best;
     t.p.nlopt_status = std::string(optim::to_string(r.status));
     t.p.evaluations = r.evaluations;
+    if (hooks.progress) hooks.progress->add(1);
   };
+  std::size_t eps_round = 0;
+  bool stopping = false;
   lockstep.run(search, [&](const std::vector<Lockstep::Request>& reqs) {
+    // Each round is stored; a stored one is replayed (studies/pareto/pareto_journal.hpp). Once a
+    // signal asked to stop, every round fails at once: the searches end and lockstep.run rethrows.
+    if (stopping) throw StudyStopped(stop_signal());
+    const std::string label = fmt::format("eps round {}", eps_round++);
+    std::vector<EpsRoundEntry> entries;
+    if (hooks.journal)
+      for (const Lockstep::Request& q : reqs) entries.push_back({q.task, q.x});
+    if (const std::optional<std::string> was = hooks.journal ? hooks.journal->replay(label) : std::nullopt)
+      return decode_eps_round(*was, entries, label);
     std::vector<ParetoLeg> legs(reqs.size());
     // one batch per law, the laws side by side
     tbb::parallel_for(std::size_t(0), res.laws.size(), [&](std::size_t li) {
@@ -618,8 +645,16 @@ std::array<double, 2> hv_reference_of(const ParetoOptions& opt, std::string* sou
       const std::vector<ParetoLeg> flown = fly_batch(setup, res.laws[li].law, res.laws[li].variables, xs);
       for (std::size_t j = 0; j < which.size(); ++j) legs[which[j]] = flown[j];
     });
+    if (hooks.journal) {
+      hooks.journal->append(label, encode_eps_round(entries, legs));
+      if (stop_signal() != 0) {
+        stopping = true;
+        throw StudyStopped(stop_signal());
+      }
+    }
     return legs;
   });
+  if (hooks.progress) hooks.progress->finish();
   for (EpsTask& t : tasks) res.laws[t.law].eps.push_back(t.p);
 
   // ---- files ----
@@ -723,18 +758,65 @@ std::array<double, 2> hv_reference_of(const ParetoOptions& opt, std::string* sou
 }
 
 int pareto_command(const ParetoOptions& opt, std::ostream& out, std::ostream& err) {
+  // Progress (studies/progress/progress.hpp): a terminal line, or JSON lines (then no log lines,
+  // so that stderr carries JSON only).
+  Progress progress(err, progress_mode(opt.quiet, opt.json_progress));
   std::function<void(const std::string&)> log;
-  if (!opt.quiet) log = [&err](const std::string& line) { err << line << std::endl; };
+  if (!opt.quiet && !opt.json_progress)
+    log = [&err, tty = progress.active()](const std::string& line) {
+      err << (tty ? "\r\x1b[K" : "") << line << std::endl;  // over the progress line
+    };
   // Before any work: the folder writable, locked for this run, no earlier files unless
   // --overwrite / --resume (studies/output/output_folder.hpp). The manifest goes last.
   std::vector<std::string> mine = {"summary.json", "pareto.png"};
   for (const std::string& law : opt.laws) mine.insert(mine.end(), {"front_" + law + ".csv", "eps_" + law + ".csv"});
-  OutputFolder folder(opt.out_dir, folder_mode(opt.overwrite, opt.resume, "lotus pareto"), "pareto", mine);
+  std::vector<std::string> removed_by_overwrite = mine;  // the outputs and the results store
+  removed_by_overwrite.insert(removed_by_overwrite.end(),
+                              {kStoreFile, std::string(kStoreFile) + "-wal", std::string(kStoreFile) + "-shm"});
+  OutputFolder folder(opt.out_dir, folder_mode(opt.overwrite, opt.resume, "lotus pareto"), "pareto",
+                      removed_by_overwrite);
   Manifest manifest("pareto");
   manifest.add_input("scenario", opt.file);
   manifest.set_seed("nsga2", opt.seed);
   manifest.set_threads(opt.threads);
-  const ParetoResult r = run_pareto(opt, log);
+  // The results store (studies/pareto/pareto_journal.hpp): every finished generation and eps
+  // round, so that a killed or interrupted run continues with --resume. SIGINT / SIGTERM finish
+  // the generation or round in flight, store it and stop.
+  validate(opt);
+  clear_stop();
+  StopOnSignals signals;
+  Journal journal(open_journal_store(opt.out_dir, pareto_store_meta(opt), opt.resume, "pareto"));
+  if (journal.stored() > 0) log_line(log, fmt::format("pareto: resuming: {} stored steps", journal.stored()));
+  ParetoResult r;
+  try {
+    r = run_pareto(opt, log, {&journal, &progress});
+  } catch (const StudyStopped& s) {
+    progress.finish();
+    std::vector<std::string> words = {opt.program, "pareto", opt.file, "--out", opt.out_dir, "--resume"};
+    if (opt.forces) words.insert(words.end(), {"--forces", *opt.forces});
+    words.insert(words.end(),
+                 {"--population", std::to_string(opt.population), "--generations", std::to_string(opt.generations),
+                  "--seed", std::to_string(opt.seed), "--eps-points", std::to_string(opt.eps_points),
+                  "--eps-evaluations", std::to_string(opt.eps_max_evaluations)});
+    if (opt.hv_reference != ParetoOptions{}.hv_reference)
+      words.insert(words.end(), {"--hv-reference", fmt::format("{},{}", opt.hv_reference[0], opt.hv_reference[1])});
+    if (opt.laws != ParetoOptions{}.laws) {
+      std::string laws;
+      for (const std::string& l : opt.laws) laws += (laws.empty() ? "" : ",") + l;
+      words.insert(words.end(), {"--laws", laws});
+    }
+    if (opt.qlaw_node != "moving") words.insert(words.end(), {"--qlaw-node", opt.qlaw_node});
+    if (!opt.thrust_n.empty()) words.insert(words.end(), {"--thrust-n", opt.thrust_n});
+    if (!opt.start_delay_days.empty()) words.insert(words.end(), {"--start-delay-days", opt.start_delay_days});
+    if (opt.threads != 0) words.insert(words.end(), {"--threads", std::to_string(opt.threads)});
+    if (opt.json) words.push_back("--json");
+    err << fmt::format(
+        "lotus pareto: stopped by {}: the generation or search round in flight finished; {} steps are stored in "
+        "{}\nresume with: {}\n",
+        signal_name(s.signal_number), journal.position(), journal.store().path(), shell_command(words));
+    return 128 + s.signal_number;
+  }
+  journal.store().checkpoint();  // one file: the log folded in
   for (const std::string& f : mine) folder.record(f);
   manifest.add_preset_data(r.forces);
   manifest.details() = {{"scenario", r.scenario},

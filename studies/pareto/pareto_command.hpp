@@ -115,6 +115,9 @@ struct ParetoOptions {
   int threads = 0;                                  ///< 0: all cores
   bool json = false;                                ///< print the JSON summary on stdout
   bool quiet = false;                               ///< no progress lines (on stderr)
+  /// --json-progress: JSON progress lines on stderr (studies/progress/progress.hpp) and no log lines
+  bool json_progress = false;
+  std::string program = "lotus";  ///< how the user called lotus (the printed resume command)
   /// pareto_command's output-folder policy (studies/output/output_folder.hpp): an out_dir holding
   /// anything is refused before any work unless `overwrite` (the previous run's files are removed
   /// first) or `resume`.
@@ -192,9 +195,21 @@ std::array<double, 2> hv_reference_of(const ParetoOptions& opt, std::string* sou
 std::vector<ParetoLeg> fly_pareto_legs(const ParetoOptions& opt, const std::string& law,
                                        const std::vector<std::vector<double>>& xs);
 
+class Journal;
+class Progress;
+/// What pareto_command gives run_pareto around its loops (each may be null).
+struct ParetoHooks {
+  /// The results store (studies/pareto/pareto_journal.hpp): each finished generation and eps round
+  /// is appended; the stored ones are replayed instead of flown. After each stored step a SIGINT
+  /// or SIGTERM (studies/store/study.hpp stop_signal) ends the run with StudyStopped.
+  Journal* journal = nullptr;
+  Progress* progress = nullptr;  ///< legs of each law's NSGA-II, then the eps searches
+};
+
 /// Runs the study and writes the files (see the header comment). Bad options or scenario values
 /// are InputErrors naming the option or field. `log` gets progress lines (may be empty).
-ParetoResult run_pareto(const ParetoOptions& opt, const std::function<void(const std::string&)>& log = {});
+ParetoResult run_pareto(const ParetoOptions& opt, const std::function<void(const std::string&)>& log = {},
+                        const ParetoHooks& hooks = {});
 
 /// `lotus pareto`: run_pareto, then the JSON summary (--json) or a text summary on `out`; progress
 /// on `err`. Returns 0 when every law has a non-empty front, 1 otherwise.

@@ -11,10 +11,10 @@
 #include <ostream>
 #include <tbb/global_control.h>
 #include <tbb/parallel_for.h>
-#include <unistd.h>
 
 #include "core/errors/input_error.hpp"
 #include "studies/output/sha256.hpp"
+#include "studies/progress/progress.hpp"
 
 namespace lotus::studies {
 
@@ -85,8 +85,8 @@ std::map<std::string, std::string> store_meta(const StudyDescription& d) {
 
 namespace {
 std::string short_hash(const std::string& v) { return v.size() == 64 ? v.substr(0, 12) : v; }
+}  // namespace
 
-/// The differences between a stored description and today's, one phrase each.
 std::vector<std::string> differences(const std::map<std::string, std::string>& was,
                                      const std::map<std::string, std::string>& now) {
   std::vector<std::string> out;
@@ -101,7 +101,6 @@ std::vector<std::string> differences(const std::map<std::string, std::string>& w
     if (!now.count(k)) out.push_back(fmt::format("{} is gone (was {})", k, short_hash(v)));
   return out;
 }
-}  // namespace
 
 ResultsStore open_study_store(const std::string& dir, const StudyDescription& d, bool resume) {
   namespace fs = std::filesystem;
@@ -179,23 +178,26 @@ int run_study(const StudyDescription& d, const RunStudyOptions& o, const BlockFn
   if (dist && dist->broadcast(0) != 0) return 2;
 
   std::mutex mtx;
-  std::size_t done_now = 0, failed_now = 0;
-  const bool tty = o.progress && isatty(2);
+  // Progress (studies/progress/progress.hpp): on a terminal one updating line, --json-progress
+  // JSON lines, else nothing. The stored cases of a resumed run count as done, not in the rate.
+  Progress progress(err, progress_mode(!o.progress, o.json_progress));
+  if (root) {
+    std::size_t failed_before = 0;
+    for (const StoredCase& c : store->all())
+      failed_before += d.shard.holds(c.index) && c.payload.compare(0, 2, "1\n") != 0;
+    progress.start(o.label, in_shard, stored_before, failed_before);
+  }
   auto done = [&](const std::vector<std::size_t>& block, const std::vector<std::string>& payloads) {
     std::vector<StoredCase> rows;
     rows.reserve(block.size());
+    std::size_t failed = 0;
     for (std::size_t i = 0; i < block.size(); ++i) {
       rows.push_back({d.keys[block[i]], block[i], payloads[i]});
-      failed_now += payloads[i].compare(0, 2, "1\n") != 0;
+      failed += payloads[i].compare(0, 2, "1\n") != 0;
     }
     std::lock_guard<std::mutex> lock(mtx);
     store->put(rows);  // one transaction: kill -9 after this line keeps the block
-    done_now += block.size();
-    const std::size_t n = stored_before + done_now;
-    if (o.progress &&
-        (tty || done_now % std::max<std::size_t>(1, pending.size() / 10) < block.size() || done_now == pending.size()))
-      err << (tty ? "\r" : "") << fmt::format("{}: {}/{} cases, {} failed", o.label, n, in_shard, failed_now)
-          << (tty && done_now < pending.size() ? "" : "\n") << std::flush;
+    progress.add(block.size(), failed);
   };
   tbb::global_control limit(tbb::global_control::max_allowed_parallelism,
                             static_cast<std::size_t>(std::max(1, o.threads)));
@@ -218,6 +220,7 @@ int run_study(const StudyDescription& d, const RunStudyOptions& o, const BlockFn
     }
   }
   int code = 0;
+  progress.finish();
   if (root) {
     const int sig = stop_signal();
     const std::vector<StoredCase> rows = [&] {

@@ -68,6 +68,11 @@ struct StudyDescription {
 /// list of keys (what `lotus merge` compares between shards).
 std::map<std::string, std::string> store_meta(const StudyDescription& d);
 
+/// The differences between a stored description and today's, one phrase each ("version changed
+/// (0.1.0 -> 0.2.0)", "data.x is new (...)", "y is gone (was ...)"); 64-digit hashes shortened.
+std::vector<std::string> differences(const std::map<std::string, std::string>& was,
+                                     const std::map<std::string, std::string>& now);
+
 /// Opens `dir`/results.sqlite. Without `resume` the store must not hold cases (an error naming
 /// the folder and the options otherwise). With `resume` an existing store must describe the
 /// same study, and every stored case must carry the key its index has now; an InputError says
@@ -78,7 +83,8 @@ ResultsStore open_study_store(const std::string& dir, const StudyDescription& d,
 struct RunStudyOptions {
   std::string dir;  ///< output folder (holds the store)
   bool resume = false;
-  bool progress = true;                    ///< progress lines on stderr
+  bool progress = true;                    ///< the progress display (studies/progress/progress.hpp); false: none
+  bool json_progress = false;              ///< JSON progress lines instead (--json-progress)
   CaseDistributor* distributor = nullptr;  ///< null: this process
   int threads = 1;                         ///< threads of this process (each rank's under MPI)
   /// Cases per compute call in this process: 1 runs cases in parallel, one commit each (sweep);

@@ -400,6 +400,7 @@ int sweep_command(const SweepOptions& opt, std::ostream& out, std::ostream& err)
   ro.dir = dir;
   ro.resume = opt.resume;
   ro.progress = opt.progress;
+  ro.json_progress = opt.json_progress;
   ro.distributor = opt.distributor;
   ro.threads = n_threads;
   // Under MPI a request brings a block of two cases per thread; here cases run in parallel, one

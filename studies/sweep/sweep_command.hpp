@@ -49,7 +49,8 @@ struct SweepOptions {
   std::string out_dir;                     ///< empty: results/<sweep file stem>
   std::optional<int> threads;              ///< overrides the file's
   bool json = false;                       ///< print a JSON summary on stdout
-  bool progress = true;                    ///< progress on stderr
+  bool progress = true;                    ///< progress on stderr (a terminal only: studies/progress/progress.hpp)
+  bool json_progress = false;              ///< --json-progress: JSON progress lines on stderr instead
   bool resume = false;                     ///< continue the run whose store is in the output folder
   bool overwrite = false;                  ///< replace the previous run's files (studies/output/output_folder.hpp)
   std::optional<Shard> shard;              ///< --shard K/N: only those cases, into a shard store
