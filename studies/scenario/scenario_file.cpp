@@ -118,7 +118,7 @@ LawSpec read_law(const Table& phase) {
     if (!t.has(k.key)) continue;
     LawSettings spec = leg_law_settings(l, k.key);
     read_law_table(t, spec, LawTargets::leg);
-    tables->laws.push_back(std::move(spec));
+    tables->laws.push_back(spec);
   }
   if (!tables->laws.empty()) l.tables = std::move(tables);
   return l;
