@@ -7,6 +7,8 @@
 #include <ostream>
 #include <sstream>
 
+#include "core/constants/constants.hpp"
+#include "core/elements/elements.hpp"
 #include "core/errors/input_error.hpp"
 #include "core/time/time.hpp"
 #include "optim/chase/chase_hops.hpp"
@@ -206,6 +208,37 @@ int chase_command(const ChaseCommandOptions& opt, std::ostream& out, std::ostrea
                                                  {"hold_m", b->plan.hold_m}};
   }
   j["least_propellant_per_approach"] = best;
+  // The scenario's own hops (lotus run's chase after the phasing: V-bar holds at |hops_in_track_m|,
+  // each hop hop_duration_s, or 0.4 orbits) flown by the same machinery, every hop's one-day free
+  // drift measured (a sphere of 1.06 x final_m stands in for "none": every hop but the last is
+  // then checked), against the keep-out sphere and corridor of this run.
+  {
+    std::vector<double> holds;
+    for (double h : chase->hops_in_track_m) holds.push_back(std::abs(h));
+    optim::ChaseSettings sb = s;
+    sb.keep_out_m = 1.06 * s.final_m;
+    const optim::ChaseConfig cb{optim::Approach::vbar_behind, static_cast<int>(holds.size()) - 2, 1};
+    const double a_km = cartesian_to_keplerian(st.target, st.mu_km3_s2).a_km;
+    const double period = two_pi * std::sqrt(a_km * a_km * a_km / st.mu_km3_s2);
+    const std::vector<double> durations(holds.size() - 1,
+                                        chase->hop_duration_s > 0.0 ? chase->hop_duration_s : 0.4 * period);
+    nlohmann::json mj;
+    if (cb.hops_outside >= 1) {
+      const optim::ChasePlan m = optim::fly_chase_plan(st, cb, sb, holds, durations);
+      nlohmann::json hops = nlohmann::json::array();
+      for (const optim::HopRecord& h : m.hops)
+        hops.push_back(
+            {{"from_m", h.from_m},
+             {"to_m", h.to_m},
+             {"dv_m_s", h.dv_m_s},
+             {"drift_min_m", h.inside ? nlohmann::json("not measured (last hop)") : nlohmann::json(h.abort_min_m)},
+             {"ends_inside_keep_out", h.to_m < s.keep_out_m}});
+      mj = {{"dv_m_s", m.dv_m_s}, {"time_h", m.time_s / 3600.0}, {"hops", hops}, {"box_met", m.box_met}};
+    } else {
+      mj = "fewer than three hold points: not compared";
+    }
+    j["scenario_hops"] = mj;
+  }
   nlohmann::json fj = nlohmann::json::array();
   for (std::size_t k : front)
     fj.push_back({{"approach", std::string(optim::to_string(rows[k].config.approach))},
