@@ -289,7 +289,12 @@ TEST(ReportFolder, AtMost200CsvTables) {
   // how many more files there are (they are still listed under All files).
   const fs::path d = fresh_dir("many");
   put(d / "manifest.json", R"({"command":"lotus batch","outputs":[]})");
-  for (int i = 0; i < 203; ++i) put(d / "samples" / ("c" + std::to_string(i) + ".csv"), "t_s,x_km\n0,1\n");
+  for (int i = 0; i < 203; ++i) {
+    std::string name = "c";  // (appends: GCC 12 -O3 flags "c" + std::string as -Wrestrict, a false positive)
+    name += std::to_string(i);
+    name += ".csv";
+    put(d / "samples" / name, "t_s,x_km\n0,1\n");
+  }
   ReportOptions o;
   o.dir = d.string();
   ReportFacts f;
