@@ -2,7 +2,8 @@
 
 #include <fmt/format.h>
 
-#include <cstring>
+#include <bit>
+#include <cstdint>
 #include <stdexcept>
 #include <toml++/toml.h>
 
@@ -42,7 +43,8 @@ ParetoLeg get_leg(ByteReader& r) {
   return l;
 }
 
-bool same_bits(double a, double b) { return std::memcmp(&a, &b, sizeof a) == 0; }
+/// Bit for bit (NaN included): the replay must ask for exactly the stored decision vectors.
+bool same_bits(double a, double b) { return std::bit_cast<std::uint64_t>(a) == std::bit_cast<std::uint64_t>(b); }
 
 [[noreturn]] void diverged(const std::string& label, const std::string& what) {
   throw std::runtime_error(fmt::format(
