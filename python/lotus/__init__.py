@@ -21,6 +21,7 @@ from ._lotus import (  # noqa: F401
     __version__,
     force_preset,
     plot_python,
+    read_oem,
     run_batch_file,
     run_gto_geo_front,
     run_pareto,
@@ -33,7 +34,7 @@ __all__ = [
     "FORCE_PRESETS", "G0_M_S2", "MU_EARTH_KM3_S2", "MU_VALLADO_KM3_S2", "OUTCOMES", "RE_EARTH_KM",
     "__version__", "cartesian_to_keplerian", "cartesian_to_mee", "fly_batch", "force_preset",
     "keplerian_to_cartesian", "keplerian_to_mee", "mee_to_cartesian", "mee_to_keplerian",
-    "plot_python", "propagate", "run_batch_file", "run_gto_geo_front", "run_pareto",
+    "plot_python", "propagate", "read_oem", "run_batch_file", "run_gto_geo_front", "run_pareto",
     "run_scenario", "run_sweep", "tle_state",
 ]
 

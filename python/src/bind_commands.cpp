@@ -6,12 +6,14 @@
 // progress callback.
 #include <pybind11/stl.h>
 
+#include <limits>
 #include <optional>
 #include <sstream>
 
 #include "common.hpp"
 #include "studies/batch/batch_command.hpp"
 #include "studies/gto_geo/gto_geo_front.hpp"
+#include "studies/oem/oem.hpp"
 #include "studies/pareto/pareto_command.hpp"
 #include "studies/report/plot_step.hpp"
 #include "studies/run/run_command.hpp"
@@ -157,6 +159,68 @@ void bind_commands(py::module_& m) {
       py::arg("file"), py::arg("out_dir"), py::arg("threads") = 0, py::arg("overwrite") = false,
       py::arg("progress") = py::none());
   m.def("plot_python", &studies::plot_python);
+  // lotus.read_oem(path): a CCSDS OEM 2.0 or 3.0 (KVN) read by lotus's strict reader
+  // (studies/oem/oem.hpp; a malformed file is a ValueError naming FILE:LINE and the keyword).
+  m.def(
+      "read_oem",
+      [](const std::string& path) {
+        const studies::OemMessage msg = studies::read_oem_file(path);
+        const auto xyz = [](const std::vector<studies::OemState>& st, int which) {
+          py::array_t<double> a({static_cast<py::ssize_t>(st.size()), py::ssize_t{3}});
+          auto w = a.mutable_unchecked<2>();
+          for (std::size_t k = 0; k < st.size(); ++k) {
+            const double nan = std::numeric_limits<double>::quiet_NaN();
+            const Vec3<double> v = which == 0   ? st[k].r_km
+                                   : which == 1 ? st[k].v_km_s
+                                                : st[k].a_km_s2.value_or(Vec3<double>{nan, nan, nan});
+            const auto i = static_cast<py::ssize_t>(k);
+            w(i, 0) = v.x, w(i, 1) = v.y, w(i, 2) = v.z;
+          }
+          return a;
+        };
+        py::list segments;
+        for (const studies::OemSegment& g : msg.segments) {
+          const studies::OemMetadata& md = g.meta;
+          py::dict d;
+          d["comments"] = md.comments;
+          d["object_name"] = md.object_name;
+          d["object_id"] = md.object_id;
+          d["center_name"] = md.center_name;
+          d["ref_frame"] = md.ref_frame;
+          d["time_system"] = md.time_system;
+          d["start_tt_s"] = md.start_tt_s;
+          d["stop_tt_s"] = md.stop_tt_s;
+          d["interpolation"] = md.interpolation;
+          d["interpolation_degree"] =
+              md.interpolation_degree ? py::object(py::int_(*md.interpolation_degree)) : py::none();
+          d["data_comments"] = g.data_comments;
+          std::vector<double> t;
+          std::vector<std::string> utc;
+          bool acc = false;
+          for (const studies::OemState& st : g.states) {
+            t.push_back(st.tt_s);
+            utc.push_back(studies::oem_epoch_text(st.tt_s, "UTC", 6));
+            acc = acc || st.a_km_s2.has_value();
+          }
+          d["t_tt_s"] = py::array_t<double>(static_cast<py::ssize_t>(t.size()), t.data());
+          d["epoch_utc"] = utc;
+          d["r_km"] = xyz(g.states, 0);
+          d["v_km_s"] = xyz(g.states, 1);
+          d["a_km_s2"] = acc ? py::object(xyz(g.states, 2)) : py::none();
+          py::list cov;
+          for (const studies::OemCovariance& c : g.covariances)
+            cov.append(py::dict(py::arg("t_tt_s") = c.tt_s, py::arg("cov_ref_frame") = c.cov_ref_frame,
+                                py::arg("lower") = std::vector<double>(c.lower.begin(), c.lower.end()),
+                                py::arg("comments") = c.comments));
+          d["covariances"] = cov;
+          segments.append(d);
+        }
+        return py::dict(py::arg("version") = msg.header.version, py::arg("comments") = msg.header.comments,
+                        py::arg("creation_date") = msg.header.creation_date,
+                        py::arg("originator") = msg.header.originator, py::arg("message_id") = msg.header.message_id,
+                        py::arg("segments") = segments);
+      },
+      py::arg("path"));
 }
 
 }  // namespace lotus::python
