@@ -212,13 +212,13 @@ def case_name(t, law, scheme):
     return f"t{t['id']:05d}-{law}-{scheme}"
 
 
-def write_corpus(transfers, out_dir, laws=LAWS, schemes=SCHEMES):
+def write_corpus(transfers, out_dir, laws=LAWS, schemes=SCHEMES, max_steps=50000000):
     os.makedirs(out_dir, exist_ok=True)
     lines = ["# The robustness campaign's corpus (studies/robustness/campaign.py generate): "
              f"{len(transfers)} transfers x {len(laws)} laws x {len(schemes)} schemes.\n",
              "# Fly: lotus batch corpus.toml --out batch; check: campaign.py check <this folder>.\n\n",
              "[defaults]\n", f"spacecraft = {{ mass_kg = {MASS_KG}, dry_mass_kg = 50.0 }}\n",
-             "altitude_floor_km = 100.0\nmax_steps = 50000000\n\n"]
+             f"altitude_floor_km = 100.0\nmax_steps = {max_steps}\n\n"]
     for t in transfers:
         for law in laws:
             for scheme in schemes:
@@ -420,6 +420,8 @@ def figure(out_dir):
         ax.set_title(f"{law} (held): converged (green) / not (red)")
         ax.set_xlabel("log2(a1 / a0)")
         ax.set_ylabel("plane change (deg)")
+        bx.set_xlim(ax.get_xlim())
+        bx.set_ylim(ax.get_ylim())
         bx.set_title(f"{law} (held): delta-v / Edelbaum estimate")
         bx.set_xlabel("log2(a1 / a0)")
         bx.set_ylabel("plane change (deg)")
@@ -455,6 +457,8 @@ def main():
     ap.add_argument("--lotus")
     ap.add_argument("--threads", type=int, default=2)
     ap.add_argument("--laws", default=",".join(LAWS))
+    ap.add_argument("--max-steps", type=int, default=0,
+                    help="held segments or adaptive step attempts per case (default 50,000,000; slice 1,000,000)")
     a = ap.parse_args()
     out = a.out or a.dir
     if not out:
@@ -466,7 +470,8 @@ def main():
     if a.command in ("generate", "run", "slice"):
         n_slice = 100 // (len(laws) * len(SCHEMES)) + 1 if a.command == "slice" and not a.slice else a.slice
         ts = pick(corpus(a.transfers, a.seed), a.first, a.count, n_slice)
-        write_corpus(ts, out, laws)
+        max_steps = a.max_steps or (1000000 if a.command == "slice" else 50000000)
+        write_corpus(ts, out, laws, max_steps=max_steps)
         print(f"{len(ts)} transfers x {len(laws)} laws x {len(SCHEMES)} schemes -> {out}/corpus.toml")
     if a.command in ("run", "slice"):
         if not a.lotus:
