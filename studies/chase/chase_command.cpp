@@ -70,6 +70,8 @@ int chase_command(const ChaseCommandOptions& opt, std::ostream& out, std::ostrea
   s.keep_out_m = opt.keep_out_m;
   s.corridor_half_angle_deg = opt.corridor_deg;
   s.abort_horizon_s = opt.abort_horizon_h * 3600.0;
+  // Bad settings (a sphere beyond the start, a corridor angle out of range) before any work.
+  (void)optim::chase_cw_problem({optim::Approach::vbar_behind, 1, 1}, s, 1e-3);
   OutputFolder folder(opt.out_dir, opt.overwrite ? FolderMode::overwrite : FolderMode::fresh, "chase");
 
   const std::string preset = opt.forces.value_or(sc.propagator.forces);
