@@ -20,8 +20,14 @@ foreach(f ${LOTUS_PY_FILES})
   configure_file(${f} ${CMAKE_CURRENT_BINARY_DIR}/lotus/${name} COPYONLY)
 endforeach()
 
-install(TARGETS lotus_python LIBRARY DESTINATION ${Python3_SITEARCH}/lotus)
-install(FILES ${LOTUS_PY_FILES} DESTINATION ${Python3_SITEARCH}/lotus)
+# `cmake --install BUILD --prefix P`: the package in P/<LOTUS_PYTHON_INSTALL_DIR>/lotus, relative to
+# the prefix (Debian's layout: /usr/lib/python3/dist-packages is on Debian's python3 path; for
+# another prefix, PYTHONPATH=P/lib/python3/dist-packages). The module finds its data files in
+# P/share/lotus/data (studies/install/install_paths.hpp).
+set(LOTUS_PYTHON_INSTALL_DIR "lib/python3/dist-packages" CACHE STRING
+  "Where cmake --install puts the Python package lotus, relative to the install prefix")
+install(TARGETS lotus_python LIBRARY DESTINATION ${LOTUS_PYTHON_INSTALL_DIR}/lotus)
+install(FILES ${LOTUS_PY_FILES} DESTINATION ${LOTUS_PYTHON_INSTALL_DIR}/lotus)
 
 if(LOTUS_BUILD_TESTS)
   add_test(NAME python_tests

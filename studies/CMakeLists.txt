@@ -38,6 +38,16 @@ set_source_files_properties(report/plot_step.cpp PROPERTIES COMPILE_DEFINITIONS
 
 add_executable(lotus cli/main.cpp)
 target_link_libraries(lotus PRIVATE lotus::studies CLI11::CLI11)
+# dladdr (studies/install/install_paths.cpp): where the running program or module was loaded from.
+target_link_libraries(lotus_studies PUBLIC ${CMAKE_DL_LIBS})
+
+# `cmake --install BUILD --prefix P`: the command line in P/bin, the data files in
+# P/share/lotus/data and the plot scripts in P/share/lotus/studies, where an installed lotus looks
+# for them (studies/install/install_paths.hpp; $LOTUS_DATA_DIR and $LOTUS_SCRIPTS_DIR still
+# override). tests/studies/install_tree.sh checks an installation in a temporary prefix.
+install(TARGETS lotus RUNTIME DESTINATION bin)
+install(DIRECTORY ${PROJECT_SOURCE_DIR}/data/ DESTINATION share/lotus/data)
+install(DIRECTORY ${CMAKE_CURRENT_SOURCE_DIR}/ DESTINATION share/lotus/studies FILES_MATCHING PATTERN "*.py")
 # `lotus sweep --mpi` (studies/store/mpi_distributor.cpp) when Open MPI (or another MPI) is found;
 # without it the option says that this build has no MPI. Optional so that a machine without MPI
 # still builds every other command.

@@ -49,3 +49,9 @@ set_tests_properties(report_chromium PROPERTIES LABELS browser TIMEOUT 600)
 add_test(NAME tutorial_6u COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/studies/tutorial_6u.py
   $<TARGET_FILE:lotus> ${PROJECT_SOURCE_DIR} ${PROJECT_BINARY_DIR}/test_tutorial_6u)
 set_tests_properties(tutorial_6u PROPERTIES LABELS docs TIMEOUT 600)
+
+# cmake --install into a temporary prefix: the installed CLI and Python module run from a folder
+# outside the source tree and find their data in the prefix (tests/studies/install_tree.sh).
+add_test(NAME install_tree COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/studies/install_tree.sh ${PROJECT_BINARY_DIR}
+  ${Python3_EXECUTABLE})
+set_tests_properties(install_tree PROPERTIES LABELS install TIMEOUT 300)

@@ -4,15 +4,20 @@
 #include <map>
 #include <memory>
 #include <mutex>
+#include <optional>
 
 #include "core/frames/eop.hpp"
 #include "core/gravity/gfc_reader.hpp"
 #include "core/spaceweather/space_weather.hpp"
+#include "studies/install/install_paths.hpp"
 
 namespace lotus::studies {
 
 std::string data_dir() {
   if (const char* env = std::getenv("LOTUS_DATA_DIR"); env && *env) return env;
+  // an installed lotus: P/share/lotus/data (studies/install/install_paths.hpp)
+  static const std::optional<std::string> share = installed_share_dir();
+  if (share) return *share + "/data";
   return LOTUS_DATA_DIR;
 }
 

@@ -25,7 +25,8 @@ struct BodyProperties {
   double srp_area_m2 = 0.06;
 };
 
-/// The data folder: $LOTUS_DATA_DIR if set, else the repository's data/ (fixed at build time).
+/// The data folder: $LOTUS_DATA_DIR if set, else an installed lotus's P/share/lotus/data
+/// (studies/install/install_paths.hpp), else the repository's data/ (fixed at build time).
 std::string data_dir();
 
 /// The IERS finals table of the data folder (read once per process).

@@ -190,6 +190,8 @@ void run_propagate(const PropagateOptions& opt, std::ostream& out) {
     j["rejected_steps"] = r.rejected;
     j["rhs_evaluations"] = r.fevals;
     j["wall_time_s"] = wall_s;
+    // the data folder the full-field presets read (an installed lotus: P/share/lotus/data)
+    if (opt.forces == "medium" || opt.forces == "hpop") j["data_dir"] = data_dir();
     if (!opt.oem_file.empty()) j["oem"] = {{"file", opt.oem_file}, {"lines", oem_lines}};
     out << j.dump(2) << "\n";
     return;

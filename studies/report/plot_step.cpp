@@ -8,7 +8,10 @@
 #include <cstdlib>
 #include <cstring>
 #include <filesystem>
+#include <optional>
 #include <vector>
+
+#include "studies/install/install_paths.hpp"
 
 extern char** environ;
 
@@ -30,7 +33,9 @@ PlotStep run_plot_script(const std::string& script, const std::string& out_dir) 
   PlotStep r;
   const std::string python = plot_python();
   const char* dir_env = std::getenv("LOTUS_SCRIPTS_DIR");
-  const std::string scripts = dir_env && *dir_env ? dir_env : LOTUS_SCRIPTS_DIR;
+  // an installed lotus: P/share/lotus/studies (studies/install/install_paths.hpp)
+  static const std::optional<std::string> share = installed_share_dir();
+  const std::string scripts = dir_env && *dir_env ? dir_env : share ? *share + "/studies" : LOTUS_SCRIPTS_DIR;
   const std::string path = scripts + "/" + script;
   r.command = python + " " + path + " " + out_dir;
   if (python.empty()) {
