@@ -65,6 +65,7 @@ static void BM_ChaseSolve(benchmark::State& state) {
   for (auto _ : state) {
     const ChasePlan p = solve_chase(st, {Approach::vbar_behind, 2, 2}, {});
     dv = p.dv_m_s;
+    if (!p.accepted()) state.SkipWithError(p.message.c_str());
     benchmark::DoNotOptimize(dv);
   }
   state.counters["dv_m_s"] = dv;
