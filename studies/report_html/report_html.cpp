@@ -9,6 +9,7 @@
 #include <fstream>
 #include <map>
 #include <optional>
+#include <set>
 #include <sstream>
 #include <system_error>
 #include <utility>
@@ -373,7 +374,7 @@ bool is_front_csv(const std::string& file_name) {
 }
 
 FrontAxes choose_front_axes(const std::vector<std::string>& header, const std::vector<int>& numeric,
-                            const std::vector<int>& text_columns) {
+                            const std::vector<int>& text_columns, const std::vector<std::size_t>& distinct_values) {
   FrontAxes a;
   auto name = [&](int k) { return lower(header[static_cast<std::size_t>(k)]); };
   auto exact = [&](const std::vector<std::string>& names, int not_this) {
@@ -404,9 +405,17 @@ FrontAxes choose_front_axes(const std::vector<std::string>& header, const std::v
     for (std::size_t i = 0; a.y < 0 && i < numeric.size(); ++i)
       if (numeric[i] != a.x && (pass == 1 || !counter(numeric[i]))) a.y = numeric[i];
   }
+  // Colour: the first of these columns whose values differ (a sweep whose cases all completed is
+  // coloured by something that tells them apart), else the first present.
+  int first = -1;
   for (const char* n : {"law", "outcome", "status", "adaptive_outcome", "feasible"})
     for (int k : text_columns)
-      if (a.color < 0 && name(k) == n) a.color = k;
+      if (name(k) == n) {
+        if (first < 0) first = k;
+        const auto ku = static_cast<std::size_t>(k);
+        if (a.color < 0 && ku < distinct_values.size() && distinct_values[ku] >= 2) a.color = k;
+      }
+  if (a.color < 0) a.color = first;
   return a;
 }
 
@@ -524,7 +533,12 @@ std::string build_report(const ReportOptions& opt, ReportFacts* facts_out, const
       if (!is_front_csv(e->rel) || rows.size() < 2) continue;
       const std::vector<std::string>& header = rows[0];
       std::vector<int> numeric, text_cols;
+      std::vector<std::size_t> distinct(header.size(), 0);
       for (std::size_t c = 0; c < header.size(); ++c) {
+        std::set<std::string> values;
+        for (std::size_t r = 1; r < rows.size() && values.size() < 2; ++r)
+          values.insert(c < rows[r].size() ? rows[r][c] : std::string());
+        distinct[c] = values.size();
         bool num = true, any = false;
         for (std::size_t r = 1; r < rows.size(); ++r) {
           if (c >= rows[r].size() || rows[r][c].empty()) continue;
@@ -534,7 +548,7 @@ std::string build_report(const ReportOptions& opt, ReportFacts* facts_out, const
         (num && any ? numeric : text_cols).push_back(static_cast<int>(c));
       }
       if (numeric.size() < 2) continue;
-      const FrontAxes ax = choose_front_axes(header, numeric, text_cols);
+      const FrontAxes ax = choose_front_axes(header, numeric, text_cols, distinct);
       const std::size_t n = std::min(rows.size() - 1, opt.max_front_rows);
       json data = {{"file", e->rel}, {"columns", header}, {"numeric", numeric},
                    {"x", ax.x},      {"y", ax.y},         {"color", ax.color}};

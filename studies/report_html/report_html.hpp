@@ -47,12 +47,13 @@ int report_command(const ReportOptions& opt, std::ostream& out);
 /// The report's choice of axes for a front CSV: the column indices of x and y (objectives: time of
 /// flight on x, propellant on y when the columns are there; else the first numeric columns) among
 /// `numeric` (indices of the numeric columns), and of a text column to colour by (law, outcome,
-/// status) or -1.
+/// status, ...: the first whose values differ, by `distinct_values`, the number of distinct values
+/// of each column counted up to 2; else the first present) or -1.
 struct FrontAxes {
   int x = -1, y = -1, color = -1;
 };
 FrontAxes choose_front_axes(const std::vector<std::string>& header, const std::vector<int>& numeric,
-                            const std::vector<int>& text_columns);
+                            const std::vector<int>& text_columns, const std::vector<std::size_t>& distinct_values = {});
 
 /// True when a CSV's name marks it as a front or a sweep (front*.csv, eps_*.csv, *sweep*.csv,
 /// cases.csv): those get an interactive scatter besides their table.

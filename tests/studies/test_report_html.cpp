@@ -155,6 +155,10 @@ TEST(Fronts, AxesAreTheObjectives) {
   EXPECT_EQ(s.x, 1);
   EXPECT_EQ(s.y, 4);
   EXPECT_EQ(s.color, 3);
+  // Every case "completed" but "feasible" differs: coloured by feasible.
+  const std::vector<std::string> sweep2 = {"case", "target.mass_kg", "status", "feasible", "propellant_kg"};
+  EXPECT_EQ(choose_front_axes(sweep2, {0, 1, 4}, {2, 3}, {6, 3, 1, 2, 6}).color, 3);
+  EXPECT_EQ(choose_front_axes(sweep2, {0, 1, 4}, {2, 3}, {6, 3, 1, 1, 6}).color, 2);
   EXPECT_TRUE(is_front_csv("front_qlaw.csv"));
   EXPECT_TRUE(is_front_csv("eps_dag.csv"));
   EXPECT_TRUE(is_front_csv("sweep.csv"));
