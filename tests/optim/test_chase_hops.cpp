@@ -2,6 +2,7 @@
 // closed form, abort safety checked independently on the nonlinear propagation, reproducibility.
 #include <gtest/gtest.h>
 
+#include <array>
 #include <cmath>
 #include <cstdio>
 #include <numbers>
@@ -213,4 +214,40 @@ TEST(ChaseHops, BadSettingsNameTheField) {
     EXPECT_NE(std::string(e.what()).find("keep_out_m"), std::string::npos) << e.what();
   }
   EXPECT_THROW(parse_approach("vbar", "test"), InputError);
+}
+
+// The CW drift with a constant in-track acceleration f (the abort constraint's model): the closed
+// form (particular solution x = (2f/n^2)(nt - sin nt), y = (f/n^2)(4(1 - cos nt) - 3/2 n^2 t^2)
+// added to the CW free motion) against the CW equations x'' = 3n^2 x + 2n y', y'' = -2n x' + f,
+// z'' = -n^2 z integrated by classical RK4 at 0.5 s (global error ~1e-9 m here), its least
+// distance over a day found on a 0.5 s grid: the closed form's minimum within 1 mm.
+TEST(ChaseHops, ForcedCwDriftMinimumMatchesIntegratedEquations) {
+  const double a = 7046.14, n = std::sqrt(kMu / (a * a * a));
+  const double f = 3.1e-8;  // m/s^2, the scenario's differential drag (results/mission_fronts)
+  // A slow drift towards the debris from 900 m behind (secular rate -3 vy0 = 9 mm/s), which f slows.
+  const Vec3<double> r0{0.0, -900.0, 5.0}, v0{0.0, -0.003, -0.001};
+  const double span = 86400.0, h = 0.5;
+  auto acc = [&](const std::array<double, 6>& y) {
+    return std::array<double, 6>{y[3], y[4], y[5], 3 * n * n * y[0] + 2 * n * y[4], -2 * n * y[3] + f, -n * n * y[2]};
+  };
+  std::array<double, 6> y{r0.x, r0.y, r0.z, v0.x, v0.y, v0.z};
+  double dmin = std::sqrt(y[0] * y[0] + y[1] * y[1] + y[2] * y[2]);
+  for (double t = 0.0; t < span - 1e-9; t += h) {
+    const auto k1 = acc(y);
+    std::array<double, 6> y2, y3, y4;
+    for (int i = 0; i < 6; ++i) y2[i] = y[i] + 0.5 * h * k1[i];
+    const auto k2 = acc(y2);
+    for (int i = 0; i < 6; ++i) y3[i] = y[i] + 0.5 * h * k2[i];
+    const auto k3 = acc(y3);
+    for (int i = 0; i < 6; ++i) y4[i] = y[i] + h * k3[i];
+    const auto k4 = acc(y4);
+    for (int i = 0; i < 6; ++i) y[i] += h / 6.0 * (k1[i] + 2 * k2[i] + 2 * k3[i] + k4[i]);
+    dmin = std::min(dmin, std::sqrt(y[0] * y[0] + y[1] * y[1] + y[2] * y[2]));
+  }
+  const double closed = cw_min_distance_m(r0, v0, n, span, 256, f);
+  const double unforced = cw_min_distance_m(r0, v0, n, span, 256, 0.0);
+  std::printf("least distance over a day: closed form %.6f m, integrated %.6f m (without f: %.3f m)\n", closed, dmin,
+              unforced);
+  EXPECT_NEAR(closed, dmin, 1e-3);
+  EXPECT_GT(std::abs(closed - unforced), 1.0);  // the forcing matters at this size
 }
