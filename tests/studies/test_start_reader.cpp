@@ -30,6 +30,7 @@
 #include "core/time/time.hpp"
 #include "studies/batch/batch_file.hpp"
 #include "studies/forces/presets.hpp"
+#include "studies/legs/transfer_leg.hpp"
 #include "studies/mission/leg_setup.hpp"
 #include "studies/propagate/propagate_command.hpp"
 #include "studies/scenario/scenario_file.hpp"
@@ -123,6 +124,22 @@ TEST(StartReader, ScenarioCartesianEqualsTheElementsConverted) {
   EXPECT_LE(dv, 1e-12);                        // 1e-12 km/s
   EXPECT_EQ(dist(ca.r_km, ref.r_km), 0.0);     // a GCRF state is taken as written (%.17g round-trips)
   EXPECT_EQ(dist(gc.v_km_s, ca.v_km_s), 0.0);  // frame = "gcrf" is the default
+}
+
+TEST(StartReader, TransferLegOfParetoAndOptimizeStartsThere) {
+  // lotus pareto and lotus optimize fly the leg make_transfer_leg sets up from the scenario: its
+  // start is the reader's, whichever form the file gives (osculating planning; with
+  // semi_major_axis = "mean" an elements start is adjusted, a Cartesian one is taken as it is).
+  const Scenario el = parse_scenario(scenario(kElements), "start.toml");
+  const Scenario ca = parse_scenario(scenario(cartesian_text()), "start.toml");
+  const TransferLeg le = make_transfer_leg(el, 0, "j2", "test"), lc = make_transfer_leg(ca, 0, "j2", "test");
+  const double dr = dist(le.start.state.r_km, lc.start.state.r_km),
+               dv = dist(le.start.state.v_km_s, lc.start.state.v_km_s);
+  std::printf("transfer leg: elements - Cartesian start: %.3e km, %.3e km/s; chaser a %.9f / %.9f km\n", dr, dv,
+              le.chaser_a_km, lc.chaser_a_km);
+  EXPECT_LE(dr, 1e-9);  // closed form, as above
+  EXPECT_LE(dv, 1e-12);
+  EXPECT_NEAR(lc.chaser_a_km, kA, 1e-9 * kA);  // the osculating a of the Cartesian start: the elements' a
 }
 
 TEST(StartReader, ScenarioTleEqualsValladosPublishedTemeState) {
