@@ -28,6 +28,28 @@ class OutputError : public std::runtime_error {
 /// runs (write fails, the temporary is removed, nothing is renamed). Never set in normal use.
 void write_file_atomic(const std::filesystem::path& path, std::string_view content);
 
+/// The same written piece by piece (an output larger than one wants in memory: sweep.csv of a
+/// merged study). The temporary is created by the constructor; append() buffers and writes
+/// (every write checked); commit() flushes, fsyncs, closes and renames as above. Destroyed
+/// without commit() (an exception on the way), it removes the temporary and replaces nothing.
+/// Every failure is an OutputError naming the file.
+class AtomicFile {
+ public:
+  explicit AtomicFile(const std::filesystem::path& path);
+  ~AtomicFile();
+  AtomicFile(const AtomicFile&) = delete;
+  AtomicFile& operator=(const AtomicFile&) = delete;
+  void append(std::string_view data);
+  void commit();
+
+ private:
+  void write_all(std::string_view data);
+  std::filesystem::path path_;
+  std::string tmp_;
+  std::string buf_;
+  int fd_ = -1;
+};
+
 /// The prefix and suffix of write_file_atomic's temporaries: ".<name>.lotus-tmp-XXXXXX". A crashed
 /// run can leave one; the output-folder policy removes them under --overwrite.
 bool is_atomic_temporary(const std::string& file_name);

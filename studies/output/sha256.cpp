@@ -44,6 +44,11 @@ class Digest {
 };
 }  // namespace
 
+Sha256::Sha256() : ctx_(new Digest()) {}
+Sha256::~Sha256() { delete static_cast<Digest*>(ctx_); }
+void Sha256::update(std::string_view data) { static_cast<Digest*>(ctx_)->update(data.data(), data.size()); }
+std::string Sha256::hex() { return static_cast<Digest*>(ctx_)->hex(); }
+
 std::string sha256_hex(std::string_view data) {
   Digest d;
   d.update(data.data(), data.size());

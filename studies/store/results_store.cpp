@@ -157,6 +157,39 @@ std::vector<StoredCase> ResultsStore::all() const {
   return out;
 }
 
+ResultsStore::Cursor::Cursor(const ResultsStore& store, Order order, bool with_payload)
+    : store_(&store), with_payload_(with_payload) {
+  const std::string sql = std::string("SELECT key, case_index") + (with_payload ? ", payload" : "") +
+                          " FROM cases ORDER BY " + (order == Order::index ? "case_index" : "key");
+  if (sqlite3_prepare_v2(store.db_, sql.c_str(), -1, &stmt_, nullptr) != SQLITE_OK) {
+    const std::string msg = sqlite3_errmsg(store.db_);
+    sqlite3_finalize(stmt_);
+    throw std::runtime_error("results store " + store.path_ + ": " + msg);
+  }
+}
+
+ResultsStore::Cursor::Cursor(Cursor&& o) noexcept
+    : store_(o.store_), stmt_(std::exchange(o.stmt_, nullptr)), with_payload_(o.with_payload_) {}
+
+ResultsStore::Cursor::~Cursor() { sqlite3_finalize(stmt_); }
+
+bool ResultsStore::Cursor::next(StoredCase& c) {
+  const int rc = sqlite3_step(stmt_);
+  if (rc == SQLITE_DONE) return false;
+  if (rc != SQLITE_ROW) throw std::runtime_error("results store " + store_->path_ + ": " + sqlite3_errmsg(store_->db_));
+  c.key = column_text(stmt_, 0);
+  c.index = static_cast<std::size_t>(sqlite3_column_int64(stmt_, 1));
+  if (with_payload_)
+    c.payload = column_text(stmt_, 2);
+  else
+    c.payload.clear();
+  return true;
+}
+
+ResultsStore::Cursor ResultsStore::cursor(Order order, bool with_payload) const {
+  return Cursor(*this, order, with_payload);
+}
+
 std::size_t ResultsStore::count() const {
   Stmt s(db_, "SELECT count(*) FROM cases", path_);
   if (sqlite3_step(s.get()) != SQLITE_ROW)

@@ -18,6 +18,7 @@
 #include <vector>
 
 struct sqlite3;
+struct sqlite3_stmt;
 
 namespace lotus::studies {
 
@@ -51,6 +52,30 @@ class ResultsStore {
 
   /// Every stored case, by index.
   std::vector<StoredCase> all() const;
+
+  /// The order of a Cursor: by case index (SQLite sorts with its own bounded sorter, spilling to
+  /// temporary files), or by key (the primary key's index: no sort).
+  enum class Order { index, key };
+  /// The stored cases one at a time, in bounded memory whatever their count (lotus merge).
+  /// Without payloads it reads keys and indices only. The store must outlive the cursor.
+  class Cursor {
+   public:
+    ~Cursor();
+    Cursor(Cursor&&) noexcept;
+    Cursor& operator=(Cursor&&) = delete;
+    Cursor(const Cursor&) = delete;
+    Cursor& operator=(const Cursor&) = delete;
+    /// The next case into `c`; false after the last. Throws std::runtime_error on a read error.
+    bool next(StoredCase& c);
+
+   private:
+    friend class ResultsStore;
+    Cursor(const ResultsStore& store, Order order, bool with_payload);
+    const ResultsStore* store_;
+    sqlite3_stmt* stmt_ = nullptr;
+    bool with_payload_;
+  };
+  Cursor cursor(Order order, bool with_payload) const;
   std::size_t count() const;
 
   /// Folds the write-ahead log into the database file and truncates it (at the end of a run),

@@ -40,22 +40,7 @@ namespace lotus::studies {
 namespace {
 namespace fs = std::filesystem;
 
-struct Parameter {
-  std::string path;
-  std::vector<double> values;  ///< full-factorial
-  double lo = 0.0, hi = 0.0;   ///< lhs / sobol
-};
-
-struct SweepFile {
-  std::string scenario_path;
-  std::string design = "full-factorial";
-  int samples = 0;
-  std::uint64_t seed = 1;
-  std::optional<std::string> forces;
-  bool alternatives = false, capture_sweep = false;
-  int threads = 0;
-  std::vector<Parameter> parameters;
-};
+using Parameter = SweepParameter;
 
 using toml_text::text_of;
 
@@ -97,14 +82,14 @@ std::int64_t integer_key(const toml::node& n, const std::string& path, const std
   throw InputError(path, field, text_of(n), valid);
 }
 
-SweepFile read_sweep_file(const std::string& path) {
+}  // namespace
+
+SweepFile parse_sweep_file(std::string_view text, const std::string& path) {
   toml::table doc;
   try {
-    doc = toml::parse_file(path);
+    doc = toml::parse(text, path);
   } catch (const toml::parse_error& e) {
     throw InputError(path, "line " + std::to_string(e.source().begin.line), "", std::string(e.description()));
-  } catch (const std::exception& e) {
-    throw InputError(path, "file", path, std::string("a readable TOML file (") + e.what() + ")");
   }
   const toml_text::Keys keys{"scenario",     "design",        "samples", "seed",     "forces",
                              "alternatives", "capture_sweep", "threads", "parameter"};
@@ -173,6 +158,18 @@ SweepFile read_sweep_file(const std::string& path) {
     s.parameters.push_back(p);
   }
   return s;
+}
+
+namespace {
+
+SweepFile read_sweep_file(const std::string& path) {
+  std::error_code ec;
+  std::ifstream in(path, std::ios::binary);
+  if (!in.is_open() || fs::is_directory(path, ec))
+    throw InputError(path, "file", path, "a readable TOML file (it cannot be opened)");
+  std::stringstream text;
+  text << in.rdbuf();
+  return parse_sweep_file(text.str(), path);
 }
 
 /// What set_path found at the path before it wrote.
@@ -449,17 +446,31 @@ int sweep_command(const SweepOptions& opt, std::ostream& out, std::ostream& err)
 
 std::size_t write_sweep_outputs(const std::string& dir, const std::map<std::string, std::string>& meta,
                                 const std::vector<StoredCase>& rows) {
+  std::size_t i = 0;
+  return write_sweep_outputs(dir, meta, [&](StoredCase& c) {
+    if (i == rows.size()) return false;
+    c = rows[i++];
+    return true;
+  });
+}
+
+std::size_t write_sweep_outputs(const std::string& dir, const std::map<std::string, std::string>& meta,
+                                const std::function<bool(StoredCase&)>& next) {
   const auto h = meta.find("sweep.header");
   if (h == meta.end()) throw std::runtime_error("results store of " + dir + ": no sweep.header (not a sweep store)");
   std::size_t failed = 0;
-  std::string f = h->second + "\n";
-  for (const StoredCase& c : rows) {
-    failed += c.payload.compare(0, 2, "1\n") != 0;
-    f.append(std::string_view(c.payload).substr(2)).append("\n");
-  }
   // Atomic and checked (studies/output/atomic_write.hpp): a full disk is an OutputError naming
-  // the file; a good sweep.csv is never replaced by a truncated one.
-  write_file_atomic(dir + "/sweep.csv", f);
+  // the file; a good sweep.csv is never replaced by a truncated one. Written as the rows come.
+  AtomicFile f(dir + "/sweep.csv");
+  f.append(h->second);
+  f.append("\n");
+  StoredCase c;
+  while (next(c)) {
+    failed += c.payload.compare(0, 2, "1\n") != 0;
+    f.append(std::string_view(c.payload).substr(2));
+    f.append("\n");
+  }
+  f.commit();
   return failed;
 }
 

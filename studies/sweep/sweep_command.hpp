@@ -32,10 +32,13 @@
 // SIGINT / SIGTERM: the cases in flight finish, the store is flushed, and the command exits with
 // 128 + the signal number, printing the command that resumes. `--shard K/N` runs the cases
 // i with i mod N == K - 1 into a shard store only (no sweep.csv); `lotus merge` joins shards.
+#include <cstdint>
+#include <functional>
 #include <iosfwd>
 #include <map>
 #include <optional>
 #include <string>
+#include <string_view>
 #include <vector>
 
 #include "studies/store/distributor.hpp"
@@ -43,6 +46,30 @@
 #include "studies/store/study.hpp"
 
 namespace lotus::studies {
+
+/// One [[parameter]] of a sweep file.
+struct SweepParameter {
+  std::string path;
+  std::vector<double> values;  ///< full-factorial
+  double lo = 0.0, hi = 0.0;   ///< lhs / sobol
+};
+
+/// A sweep file as read (the keys above, type-checked).
+struct SweepFile {
+  std::string scenario_path;  ///< relative to the sweep file's folder, joined to it
+  std::string design = "full-factorial";
+  int samples = 0;
+  std::uint64_t seed = 1;
+  std::optional<std::string> forces;
+  bool alternatives = false, capture_sweep = false;
+  int threads = 0;
+  std::vector<SweepParameter> parameters;
+};
+
+/// Reads a sweep file's text; `path` names it in errors and locates the scenario (not read
+/// here). Throws lotus::InputError naming the key, the value and what is valid (the fuzz target
+/// fuzz/fuzz_sweep.cpp holds it to that on arbitrary bytes).
+SweepFile parse_sweep_file(std::string_view text, const std::string& path);
 
 struct SweepOptions {
   std::string file;
@@ -63,6 +90,11 @@ struct SweepOptions {
 /// number of failed cases.
 std::size_t write_sweep_outputs(const std::string& dir, const std::map<std::string, std::string>& meta,
                                 const std::vector<StoredCase>& rows);
+/// The same from a source of rows: `next` fills the next row in case order and returns false
+/// after the last (`lotus merge` streams a study's rows through it without holding them; the
+/// bytes are those of the overload above).
+std::size_t write_sweep_outputs(const std::string& dir, const std::map<std::string, std::string>& meta,
+                                const std::function<bool(StoredCase&)>& next);
 
 /// Returns the exit code: 0 when every case completed, 1 when some failed (their rows say why).
 int sweep_command(const SweepOptions& opt, std::ostream& out, std::ostream& err);

@@ -7,6 +7,7 @@
 #include <filesystem>
 #include <fstream>
 #include <string>
+#include <string_view>
 
 #include <unistd.h>
 
@@ -39,6 +40,21 @@ TEST(Sha256, Fips180_2_B3_OneMillionA) {
   std::printf("sha256(10^6 x 'a') = %s\n", h.c_str());
   // FIPS 180-2 Appendix B.3.
   EXPECT_EQ(h, "cdc76e5c9914fb9281a1c7e284d73e67f1809a48a497200e046d39ccc7112cd0");
+}
+
+TEST(Sha256, FedInPiecesEqualsPublishedDigest) {
+  // The streaming digest (lotus merge hashes a study's key list as it reads it): one million 'a'
+  // fed in 1,000 pieces of 1,000 must give FIPS 180-2 B.3's digest, and "abc" fed as "a", "",
+  // "bc" B.1's (exact: all 64 hex digits).
+  lotus::studies::Sha256 d;
+  for (int k = 0; k < 1000; ++k) d.update(std::string_view(kMillionA).substr(0, 1000));
+  const std::string h = d.hex();
+  lotus::studies::Sha256 abc;
+  for (const char* piece : {"a", "", "bc"}) abc.update(piece);
+  const std::string h_abc = abc.hex();
+  std::printf("sha256 in pieces: 10^6 x 'a' = %s, \"abc\" = %s\n", h.c_str(), h_abc.c_str());
+  EXPECT_EQ(h, "cdc76e5c9914fb9281a1c7e284d73e67f1809a48a497200e046d39ccc7112cd0");
+  EXPECT_EQ(h_abc, "ba7816bf8f01cfea414140de5dae2223b00361a396177a9cb410ff61f20015ad");
 }
 
 TEST(Sha256, FileReadInBlocksEqualsPublishedDigest) {
