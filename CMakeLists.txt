@@ -32,10 +32,11 @@ if(LOTUS_WERROR)
   endif()
 endif()
 # AddressSanitizer + UndefinedBehaviorSanitizer on every target (tests included): memory errors and
-# undefined behaviour stop the program with a report (studies/output/README.md has the timing).
+# undefined behaviour stop the program with a report (-fno-sanitize-recover=all: the first report
+# ends it, so a test cannot pass past one). .ci/sanitize runs the tests under them.
 option(LOTUS_SANITIZE "Build with -fsanitize=address,undefined" OFF)
 if(LOTUS_SANITIZE)
-  add_compile_options(-fsanitize=address,undefined -fno-sanitize-recover=undefined -fno-omit-frame-pointer)
+  add_compile_options(-fsanitize=address,undefined -fno-sanitize-recover=all -fno-omit-frame-pointer)
   add_link_options(-fsanitize=address,undefined)
 endif()
 # libFuzzer targets of the input readers (fuzz/README.md); clang only: every library is built
