@@ -219,6 +219,7 @@ int main(int argc, char** argv) {
   ggc->add_flag("--no-adaptive-check", gg_no_check, "Skip re-flying the front points with the adaptive scheme");
   ggc->add_flag("--json", gg.json, "Print the JSON summary on stdout (progress goes to stderr)");
   ggc->add_flag("--quiet", gg.quiet, "No progress lines");
+  ggc->add_flag("--json-progress", gg.json_progress, kJsonProgressHelp);
   ggc->add_flag("--overwrite", gg.overwrite, kOverwriteHelp);
   ggc->add_flag("--no-plots", no_plots, "Skip the figures (studies/gto_geo/plot_gto_geo.py)");
 

@@ -23,6 +23,7 @@
 #include "studies/gto_geo/gto_geo_problem.hpp"
 #include "studies/output/manifest.hpp"
 #include "studies/output/output_folder.hpp"
+#include "studies/progress/progress.hpp"
 
 namespace lotus::studies {
 
@@ -155,7 +156,7 @@ struct LawFront {
 template <class Law, class LawOf>
 LawFront run_law(const std::string& name, std::vector<std::string> names, const std::vector<double>& lower,
                  const std::vector<double>& upper, std::vector<double> reference_x, LawOf&& law_of,
-                 const GtoGeoFrontOptions& opt, const ode::Settings& st, std::ostream& log) {
+                 const GtoGeoFrontOptions& opt, const ode::Settings& st, std::ostream& log, Progress& progress) {
   LawFront lf;
   lf.law = name;
   lf.names = std::move(names);
@@ -187,13 +188,16 @@ LawFront run_law(const std::string& name, std::vector<std::string> names, const 
       for (double v : to_fitness(t)) f.push_back(v);
       lf.flown.push_back(t);
     }
-    if (!opt.quiet)
-      log << fmt::format("{}: generation {}/{}: {} transfers, {} converged\n", name, generation, opt.generations,
+    if (!opt.quiet && !opt.json_progress)
+      log << (progress.active() ? "\r\x1b[K" : "")  // over the progress line
+          << fmt::format("{}: generation {}/{}: {} transfers, {} converged\n", name, generation, opt.generations,
                          ts.size(), conv);
     ++generation;
+    progress.add(ts.size(), ts.size() - conv);
     return f;
   };
   const optim::Problem problem(def);
+  progress.start("gto-geo " + name, opt.population * (opt.generations + 1));
   optim::Nsga2Options no;
   no.population = opt.population;
   no.generations = opt.generations;
@@ -201,6 +205,7 @@ LawFront run_law(const std::string& name, std::vector<std::string> names, const 
   no.initial = {reference_x};
   no.keep_history = false;
   optim::nsga2(problem, no);
+  progress.finish();
   lf.reference = fly_all<Law>(reference_x, dim, law_of, st, opt.threads)[0];
   // the archive's front: every converged transfer flown
   optim::PointSet pts;
@@ -247,13 +252,16 @@ int run_gto_geo_front(const GtoGeoFrontOptions& opt, std::ostream& out, std::ost
   manifest.set_threads(opt.threads);
 
   const auto t0 = std::chrono::steady_clock::now();
+  // the progress display (studies/progress/progress.hpp): a terminal line, or --json-progress lines
+  Progress progress(log, progress_mode(opt.quiet, opt.json_progress));
   std::vector<LawFront> fronts;
   fronts.push_back(run_law<QLaw>(
       "qlaw", {"w_a", "w_e", "w_i", "eta_rel", "eta_abs"}, {0.5, 0.2, 0.2, 0.0, 0.0}, {6.0, 3.0, 3.0, 0.9, 0.9},
-      {3.0, 1.0, 1.0, 0.3, 0.2}, [](std::span<const double> x) { return QLaw(qlaw_config(x)); }, opt, st, log));
+      {3.0, 1.0, 1.0, 0.3, 0.2}, [](std::span<const double> x) { return QLaw(qlaw_config(x)); }, opt, st, log,
+      progress));
   fronts.push_back(run_law<Dag>(
       "dag", {"w_a", "w_e", "w_i", "eta_min"}, {0.2, 0.2, 0.2, 0.0}, {3.0, 3.0, 3.0, 0.9}, {1.0, 1.0, 1.0, 0.0},
-      [](std::span<const double> x) { return Dag(dag_params(x)); }, opt, st, log));
+      [](std::span<const double> x) { return Dag(dag_params(x)); }, opt, st, log, progress));
   const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
 
   nlohmann::json laws = nlohmann::json::array();

@@ -45,6 +45,9 @@ struct GtoGeoFrontOptions {
   bool adaptive_check = true;
   bool json = false;
   bool quiet = false;
+  /// --json-progress: JSON progress lines on the log stream (studies/progress/progress.hpp: the
+  /// transfers of each law's NSGA-II, phases "gto-geo qlaw" and "gto-geo dag") and no log lines
+  bool json_progress = false;
   /// Replace the previous run's files in out_dir (studies/output/output_folder.hpp); without it an
   /// existing non-empty out_dir is refused before any work.
   bool overwrite = false;

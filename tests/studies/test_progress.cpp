@@ -1,7 +1,7 @@
 // The progress display (studies/progress/progress.hpp): JSON lines that parse, with counts that
 // never go down and end at the total, from many threads at once; nothing written in automatic
 // mode when the stream is not a terminal's stderr; and on the built `lotus` (stderr to a file, not
-// a terminal): a sweep, a batch, a pareto run and a run print no progress without a flag, and with
+// a terminal): a sweep, a run, a pareto run and gto-geo-front print no progress without a flag, and with
 // --json-progress every stderr line is a progress object ending at the total. The flag is in the
 // bash completion of each command. No clock is asserted (the throttle's rate is printed only).
 #include <gtest/gtest.h>
@@ -212,7 +212,12 @@ TEST(Progress, TheCommandsPrintNoProgressToAPipeAndJsonLinesWithTheFlag) {
                                     {"pareto", scen.string(), "--forces", "two-body", "--population", "4",
                                      "--generations", "1", "--eps-points", "1", "--eps-evaluations", "2", "--no-plots"},
                                     0,
-                                    {"pareto dag", "pareto qlaw", "pareto eps searches"}}};
+                                    {"pareto dag", "pareto qlaw", "pareto eps searches"}},
+                                   {"gto-geo",
+                                    {"gto-geo-front", "--population", "4", "--generations", "1", "--no-adaptive-check",
+                                     "--no-plots", "--threads", "2"},
+                                    0,
+                                    {"gto-geo qlaw", "gto-geo dag"}}};
   for (const Case& c : cases) {
     for (const bool flag : {false, true}) {
       std::vector<std::string> args = c.args;
@@ -225,10 +230,10 @@ TEST(Progress, TheCommandsPrintNoProgressToAPipeAndJsonLinesWithTheFlag) {
       const std::string err = read(root() / (tag + ".err"));
       if (!flag) {
         // stderr is a file here: no progress line (no "\r", no JSON); run and sweep print
-        // nothing at all on stderr, pareto its log lines
+        // nothing at all on stderr, pareto and gto-geo-front their log lines
         EXPECT_EQ(err.find('\r'), std::string::npos) << c.tag;
         EXPECT_EQ(err.find("\"done\""), std::string::npos) << c.tag << ": " << err;
-        if (c.tag != "pareto") EXPECT_EQ(err, "") << c.tag;
+        if (c.tag != "pareto" && c.tag != "gto-geo") EXPECT_EQ(err, "") << c.tag;
       } else {
         // every stderr line is a progress object (the log lines are left out)
         const std::vector<std::string> lines = lines_of(err);
@@ -242,11 +247,11 @@ TEST(Progress, TheCommandsPrintNoProgressToAPipeAndJsonLinesWithTheFlag) {
 TEST(Progress, TheFlagIsInTheBashCompletionOfEachCommand) {
   ASSERT_EQ(run({"completion", "bash"}, "completion"), 0);
   const std::string script = read(root() / "completion.out");
-  for (const std::string cmd : {"sweep", "batch", "pareto", "run"}) {
+  for (const std::string cmd : {"sweep", "batch", "pareto", "run", "gto-geo-front"}) {
     const std::size_t at = script.find("    " + cmd + ") opts=\"");
     ASSERT_NE(at, std::string::npos) << cmd;
     const std::string line = script.substr(at, script.find('\n', at) - at);
     EXPECT_NE(line.find("--json-progress"), std::string::npos) << line;
-    if (cmd != "batch" && cmd != "sweep") EXPECT_NE(line.find("--resume"), std::string::npos) << line;
+    if (cmd == "pareto" || cmd == "run") EXPECT_NE(line.find("--resume"), std::string::npos) << line;
   }
 }
