@@ -250,14 +250,7 @@ struct GuidedSystem {
     const GuidanceCommand<T> c = law_command(s, y[6], thrust_n * 1e-3 / y[6]);
     Hold u;
     u.dir_ric = c.dir_ric;
-    // The coasting switch with the same hysteresis as the adaptive scheme's event 3 (coast_band,
-    // shifted by the lane's current mode law_on, which the held scheme sets to the mode of the
-    // segment being flown): thrust stops where the switch falls below -band and resumes where it
-    // rises above +band. Without it the held scheme flies another law than the adaptive one: a
-    // coast arc whose switch grazes up into (0, band) thrusts on the held scheme only, and the two
-    // schemes cannot agree however short the segments.
-    const T band = select(law_on > T(0.5), T(coast_band), T(-coast_band));
-    u.sw = {coasting ? c.coast_switch + band : T(1.0), shadow_switch(t, s.r_km), duty_switch(t)};
+    u.sw = {coasting ? c.coast_switch : T(1.0), shadow_switch(t, s.r_km), duty_switch(t)};
     for (int j = 0; j < 3; ++j) u.mode[j] = select(u.sw[j] >= T(0.0), T(1.0), T(0.0));
     u.on = u.mode[0] * u.mode[1] * u.mode[2];
     return u;

@@ -185,7 +185,7 @@ class HeldEngine {
       cos_l_ = select(fresh_lanes, lm::cos(y_[5]), cos_l_);
       sin_l_ = select(fresh_lanes, lm::sin(y_[5]), sin_l_);
       Vec<T, 3> g0;
-      const Hold fresh = sys_.hold(t_, y_, cos_l_, sin_l_, g0);
+      const Hold fresh = command_at(t_, y_, cos_l_, sin_l_, g0, start_mode());
       merge_hold(fresh_lanes, fresh, hold_);
       if constexpr (requires { sys_.set_modes(fresh_lanes, fresh); }) sys_.set_modes(fresh_lanes, fresh);
     }
@@ -216,7 +216,7 @@ class HeldEngine {
       s1 = select(pending, sp, s1);
       h_seg = select(pending, hp, h_seg);
       Vec<T, 3> gp;
-      const Hold up = sys_.hold(tp, yp, cp, sp, gp);
+      const Hold up = command_at(tp, yp, cp, sp, gp, u0.mode[0]);
       merge_hold(pending, up, u1);
       for (int e = 0; e < 3; ++e) g[e] = select(pending, gp[e], g[e]);
       g[3] = select(pending, escape_fn(yp, cp, sp), g[3]);
@@ -617,6 +617,33 @@ class HeldEngine {
     }
   }
 
+  /// The system's command at (t, y) (Sys::hold), with, under the error control, the coasting
+  /// switch shifted by the system's hysteresis band (GuidedSystem::coast_band) according to the
+  /// coasting mode mode0 of the segment being flown: thrust stops where the switch falls below
+  /// -band and resumes where it rises above +band, as on the adaptive scheme (its event 3), so that
+  /// both schemes fly one law (without it a coast arc whose switch grazes into (0, band) thrusts on
+  /// the held scheme only). Fixed segments (hold_tol = 0) keep the plain switch (as pyqlaw: the
+  /// benchmark setting); a mode changes at most once per segment there anyway.
+  Hold command_at(const T& t, const Y& y, const T& c, const T& s, Vec<T, 3>& g, const T& mode0) const {
+    Hold u = sys_.hold(t, y, c, s, g);
+    if constexpr (requires { sys_.coast_band; }) {
+      if (set_.hold_tol > 0.0) {
+        u.sw[0] = u.sw[0] + select(mode0 > T(0.5), T(sys_.coast_band), T(-sys_.coast_band));
+        u.mode[0] = select(u.sw[0] >= T(0.0), T(1.0), T(0.0));
+        u.on = u.mode[0] * u.mode[1] * u.mode[2];
+      }
+    }
+    return u;
+  }
+  /// The coasting mode a freshly loaded lane starts in (the system's, set by on_start).
+  T start_mode() const {
+    if constexpr (requires { sys_.law_on; }) {
+      return sys_.law_on;
+    } else {
+      return T(1.0);
+    }
+  }
+
   /// Under the error control, the zero of the first switch to flip (the linear estimate theta in
   /// the segment's fraction) found on the segment itself: Illinois (Dowell & Jarratt 1971) on the
   /// switching function of the law at the segment flown to a fraction x, bracketed by the
@@ -651,7 +678,7 @@ class HeldEngine {
       T tc, cc, sc;
       segment(open, t_, y_, cos_l_, sin_l_, u0, xc * h_seg, yc, tc, cc, sc);
       Vec<T, 3> gc;
-      const Hold uc = sys_.hold(tc, yc, cc, sc, gc);
+      const Hold uc = command_at(tc, yc, cc, sc, gc, u0.mode[0]);
       const T fc = pick(uc) * sgn;
       const M high = open && (fc > T(0.0));
       const M low = open && !high;
