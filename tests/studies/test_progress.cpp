@@ -95,7 +95,9 @@ std::vector<std::string> check_json_lines(const std::vector<std::string>& lines)
     EXPECT_LE(done, total) << l;
     EXPECT_LE(failed, done) << l;
     ended = done == total;
-    if (ended) EXPECT_EQ(j["eta_s"], 0.0) << l;
+    if (ended) {
+      EXPECT_EQ(j["eta_s"], 0.0) << l;
+    }
   }
   EXPECT_TRUE(ended) << "the last phase did not end at its total";
   return phases;
@@ -233,7 +235,9 @@ TEST(Progress, TheCommandsPrintNoProgressToAPipeAndJsonLinesWithTheFlag) {
         // nothing at all on stderr, pareto and gto-geo-front their log lines
         EXPECT_EQ(err.find('\r'), std::string::npos) << c.tag;
         EXPECT_EQ(err.find("\"done\""), std::string::npos) << c.tag << ": " << err;
-        if (c.tag != "pareto" && c.tag != "gto-geo") EXPECT_EQ(err, "") << c.tag;
+        if (c.tag != "pareto" && c.tag != "gto-geo") {
+          EXPECT_EQ(err, "") << c.tag;
+        }
       } else {
         // every stderr line is a progress object (the log lines are left out)
         const std::vector<std::string> lines = lines_of(err);
@@ -252,6 +256,8 @@ TEST(Progress, TheFlagIsInTheBashCompletionOfEachCommand) {
     ASSERT_NE(at, std::string::npos) << cmd;
     const std::string line = script.substr(at, script.find('\n', at) - at);
     EXPECT_NE(line.find("--json-progress"), std::string::npos) << line;
-    if (cmd == "pareto" || cmd == "run") EXPECT_NE(line.find("--resume"), std::string::npos) << line;
+    if (cmd == "pareto" || cmd == "run") {
+      EXPECT_NE(line.find("--resume"), std::string::npos) << line;
+    }
   }
 }
