@@ -49,11 +49,11 @@ struct ThrusterSpec {
 /// massless point (no surface forces).
 struct TargetSpec {
   std::string name = "target";
-  bool has_body = true;
   double mass_kg = 0.0;  ///< 1 (a placeholder: no surface forces act) without a body
   double cd = 2.2, drag_area_m2 = 0.0;
   double cr = 1.3, srp_area_m2 = 0.0;
   OrbitSpec orbit;
+  bool has_body = true;  ///< last, so that {name, mass_kg, ..., orbit} initialisers keep their order
 };
 
 struct PropagatorSpec {
