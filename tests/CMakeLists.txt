@@ -13,9 +13,10 @@ foreach(src ${LOTUS_TEST_SOURCES})
   target_compile_definitions(${name} PRIVATE LOTUS_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
     LOTUS_BINARY_DIR="${PROJECT_BINARY_DIR}")
   gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600)
-  # test_store_resume, test_resume_commands and test_progress run the built `lotus`
-  # (LOTUS_BINARY_DIR/studies/lotus).
-  if(name STREQUAL "test_store_resume" OR name STREQUAL "test_resume_commands" OR name STREQUAL "test_progress")
+  # test_store_resume, test_resume_commands, test_progress and test_robustness_slice run the built
+  # `lotus` (LOTUS_BINARY_DIR/studies/lotus).
+  if(name STREQUAL "test_store_resume" OR name STREQUAL "test_resume_commands" OR name STREQUAL "test_progress"
+     OR name STREQUAL "test_robustness_slice")
     add_dependencies(${name} lotus)
   endif()
 endforeach()
