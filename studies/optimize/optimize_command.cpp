@@ -49,7 +49,7 @@ int run_optimize(const OptimizeOptions& opt, std::ostream& out) {
   require_positive(sc.file, "thruster.isp_s", sc.thruster.isp_s);
 
   const CartesianState<double> start = orbit_state(sc, sc.chaser.orbit, "chaser.orbit", mu);
-  const bool tle_target = sc.target.orbit.tle_line1 && sc.target.orbit.tle_line2;
+  const bool tle_target = !sc.target.orbit.is_elements();  // a TLE or a Cartesian target: its osculating elements
   optim::CircularOrbit target;
   double target_e = sc.target.orbit.e;
   if (tle_target) {
