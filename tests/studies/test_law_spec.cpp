@@ -135,7 +135,7 @@ TEST(LawSpec, ScenarioLawTablesUseTheBatchFilesReader) {
                                     "s.toml");
   const LawSpec& law = s.phases[0].law;
   ASSERT_TRUE(law.tables);
-  const QLawConfig& q = std::get<QLawSpec>(leg_law_settings(law, "qlaw")).config;
+  const QLawConfig q = std::get<QLawSpec>(leg_law_settings(law, "qlaw")).config;
   // the table's values, and the shorthand's where it is silent
   EXPECT_EQ(q.weights[0], 1.0);
   EXPECT_EQ(q.weights[1], 2.0);
@@ -146,17 +146,17 @@ TEST(LawSpec, ScenarioLawTablesUseTheBatchFilesReader) {
   EXPECT_EQ(q.coasting.eta_abs, 0.05);
   EXPECT_EQ(q.coasting.eta_rel, 0.0);  // eta_min
   EXPECT_EQ(q.coasting.samples, 72);
-  const DagParams& d = std::get<DagSpec>(leg_law_settings(law, "dag")).params;
+  const DagParams d = std::get<DagSpec>(leg_law_settings(law, "dag")).params;
   EXPECT_EQ(d.blend, DagBlend::efficiency_weighted);
   EXPECT_EQ(d.i_rad.weight, 3.0);
   EXPECT_EQ(d.i_rad.tol, 0.01 * rad_per_deg);  // the leg's i_tol_deg
   EXPECT_EQ(d.a_km.weight, 1.0);
-  const KlueverParams& k = std::get<KlueverSpec>(leg_law_settings(law, "kluever")).params;
+  const KlueverParams k = std::get<KlueverSpec>(leg_law_settings(law, "kluever")).params;
   EXPECT_EQ(k.hold_band, 2.0);
   EXPECT_EQ(k.e.weight, 0.5);
   EXPECT_EQ(k.e.tol, 5e-4);  // the leg's e_tol
   // no table: the shorthand (the classical Q-law here)
-  const QLawKeplerianConfig& c = std::get<QLawKeplerianSpec>(leg_law_settings(law, "qlaw-keplerian")).config;
+  const QLawKeplerianConfig c = std::get<QLawKeplerianSpec>(leg_law_settings(law, "qlaw-keplerian")).config;
   EXPECT_EQ(c.weights[2], 1.0);
   EXPECT_EQ(c.weights[4], 0.0);
 

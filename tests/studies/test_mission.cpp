@@ -25,9 +25,9 @@ Scenario mission(const std::string& forces, double chaser_e) {
   s.epoch_utc = "2022-01-20T06:15:00";
   s.propagator.forces = forces;
   s.propagator.rtol = s.propagator.atol = 1e-11;
-  s.chaser = {23.5, 0.48, 2.2, 0.06, 1.3, 0.06, {6928.14, chaser_e, 95.0, 140.372, 216.9, 120.0, {}, {}}};
+  s.chaser = {23.5, 0.48, 2.2, 0.06, 1.3, 0.06, {6928.14, chaser_e, 95.0, 140.372, 216.9, 120.0, {}, {}, {}, {}}};
   s.thruster = {0.1, 220.0, 1036.0, 0.001, 0.0, 0.0};
-  s.target = {"debris", 20.0, 2.2, 0.25, 1.3, 0.25, {7046.14, 0.0, 98.3, 140.372, 0.0, 30.0, {}, {}}};
+  s.target = {"debris", 20.0, 2.2, 0.25, 1.3, 0.25, {7046.14, 0.0, 98.3, 140.372, 0.0, 30.0, {}, {}, {}, {}}};
   PhaseSpec transfer;
   transfer.name = "transfer";
   transfer.kind = "transfer";
