@@ -77,6 +77,7 @@ int deorbit_command(const DeorbitCommandOptions& opt, std::ostream& out, std::os
   if (std::find(areas.begin(), areas.end(), sc.target.drag_area_m2) == areas.end())
     areas.push_back(sc.target.drag_area_m2);
   std::vector<ForceModel> forces;
+  forces.reserve(areas.size());
   for (double a : areas) forces.push_back(stack_forces(setup, a));
   auto forces_of = [&](double a) {
     return static_cast<std::size_t>(std::find(areas.begin(), areas.end(), a) - areas.begin());
